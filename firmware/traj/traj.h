@@ -130,7 +130,10 @@ typedef struct {
     fw_real q_v;     /* sdot per velocity quantum [1/s], q_s/dt */
     fw_real q_a;     /* sddot per acceleration quantum [1/s^2], q_s/dt^2 (<= sdddot_max dt) */
     int32_t a_peak;  /* peak acceleration of the nominal profile [quanta] (= n_r) */
-    int32_t a_brake; /* largest |acceleration| of a stop [quanta], <= sddot_max/q_a */
+    int32_t a_brake; /* largest |acceleration| of a stop or speed change [quanta],
+                        <= sddot_max/q_a (traj_plan_refine; a_peak in a nominal plan) */
+    int32_t a_step;  /* largest change of that acceleration per tick [quanta/tick],
+                        <= sdddot_max dt/q_a (1 in a nominal plan) */
     uint32_t n_r;    /* ticks of one jerk ramp [tick] */
     uint32_t n_h;    /* ticks at peak acceleration in each blend [tick] */
     uint32_t n_c;    /* cruise ticks (>= 1) [tick] */
@@ -155,6 +158,18 @@ fw_status_t traj_plan_rest_to_rest(fw_real s0, fw_real s1, const traj_lspb_lim_t
 fw_status_t traj_plan_brake(const traj_plan_t *plan, const traj_lspb_lim_t *lim, fw_real dt,
                             int64_t u0, int32_t a0, traj_plan_t *bplan, traj_sched_t *sched,
                             uint32_t *K);
+/* The refined units of a stop or speed change (traj_speed.c): rplan = plan with q/K, W K,
+ * a_peak K, a_brake = P (P q' <= sddot_max, P >= K a_peak) and a_step = rho
+ * (rho q' <= sdddot_max dt, rho >= K); K a power of two with K n_r >= 1024 (K <= 1024). */
+fw_status_t traj_plan_refine(const traj_plan_t *plan, const traj_lspb_lim_t *lim, fw_real dt,
+                             traj_plan_t *rplan, uint32_t *K);
+/* Speed change in the (refined) units of rplan from velocity u0 >= 0 and last acceleration a0
+ * (|a0| <= a_brake) to velocity u_t >= 0 at acceleration 0, as fast as a_brake and a_step
+ * allow, landing on u_t exactly and never at a negative velocity (traj_speed.c; u_t = 0 is
+ * the stop). FW_ERR_STATE (recorded) if no such schedule exists (never from a state of a
+ * plan, a stop or a speed change). */
+fw_status_t traj_plan_speed(const traj_plan_t *rplan, int64_t u0, int32_t a0, int64_t u_t,
+                            traj_sched_t *sched);
 
 /* ================================== LSPB (traj_lspb.c) ====================================== */
 
@@ -174,8 +189,13 @@ typedef enum {
     TRAJ_MODE_FINISH = 2, /* pause requested where a stop would pass s = 1: finish the nominal */
     TRAJ_MODE_HOLD = 3,   /* at rest, waiting for the pause request to drop */
     TRAJ_MODE_DONE = 4,
-    TRAJ_MODE_INVALID = 5
+    TRAJ_MODE_INVALID = 5,
+    TRAJ_MODE_SCALE = 6   /* time-scaled (k < 1): speed change to, then cruise at, k sdot_max */
 } traj_lspb_mode_t;
+
+/* The time scale k in [0, 1] is applied in steps of 1/TRAJ_SCALE_LEVELS, rounded down (the
+ * cap is never above the request; a request that moves within a step does not re-plan). */
+#define TRAJ_SCALE_LEVELS 64u
 
 /* The LSPB state (caller-owned; read-only for the caller). */
 typedef struct {
@@ -195,6 +215,10 @@ typedef struct {
     fw_real sdot;          /* [1/s] */
     fw_real sddot;         /* [1/s^2] */
     uint32_t tick;         /* steps taken since init [tick] */
+    uint32_t refine;       /* K of the current units relative to the plan (1: nominal units) */
+    uint32_t level;        /* time-scale step of the request in force, 0..TRAJ_SCALE_LEVELS */
+    int64_t u_tgt;         /* SCALE: target velocity [quanta of plan.q_v] = level cap */
+    bool landing;          /* BRAKE: the stop ends the time-scaled move (not a pause) */
 } traj_lspb_t;
 
 /* Progress-only sample (traj_lspb_advance): what fwcli and batch tools need. */
@@ -246,6 +270,14 @@ fw_status_t traj_lspb_step(traj_lspb_t *lspb, bool pause_requested, traj_lspb_ou
 /* The same tick without the pose and twist (about a tenth of the work of traj_lspb_step):
  * exactly the s, sdot, sddot and phase traj_lspb_step would give. */
 fw_status_t traj_lspb_advance(traj_lspb_t *lspb, bool pause_requested, traj_lspb_sample_t *out);
+/* One tick on the time-scaled clock k in [0, 1] (DESIGN 13, continuous SSM): traj_lspb_step
+ * is this with k = 1, bit for bit. See "Time scaling" at the top of this file. k is a level
+ * like pause_requested; k = 0 is a pause. FW_ERR_NANINF for a non-finite k and FW_ERR_ARG for
+ * k outside [0, 1]: the tick still runs, with k = 0 (NaN) or k clamped into [0, 1]. */
+fw_status_t traj_lspb_step_scaled(traj_lspb_t *lspb, bool pause_requested, fw_real k,
+                                  traj_lspb_out_t *out);
+fw_status_t traj_lspb_advance_scaled(traj_lspb_t *lspb, bool pause_requested, fw_real k,
+                                     traj_lspb_sample_t *out);
 /* New goal while held (HOLD) or finished (DONE): the new move starts at the current reference
  * pose T_B(s), s restarts at 0 and the object holds until the next step without a pause
  * request. FW_ERR_STATE while moving (pause first); on any error the old move is kept. */

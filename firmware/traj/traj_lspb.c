@@ -9,7 +9,7 @@
  *          the rest of the move from (s, 0) and advance on the same tick
  *   FINISH/RUN at the end of the nominal schedule: s = 1 exactly, DONE
  */
-#include "traj.h"
+#include "traj_internal.h"
 
 #include "fw_fault.h"
 
@@ -37,6 +37,9 @@ static void state_rest(traj_lspb_t *l, fw_real s)
     l->s = s;
     l->sdot = FW_R(0.0);
     l->sddot = FW_R(0.0);
+    l->refine = 1u;
+    l->u_tgt = 0;
+    l->landing = false;
 }
 
 /* Plan the rest of the move from (s, 0) to s = 1 with the bounds in force (resume, start). */
@@ -90,6 +93,7 @@ static void lspb_clear(traj_lspb_t *l)
     const traj_lspb_t zero = {0};
     *l = zero;
     state_rest(l, FW_R(0.0));
+    l->level = TRAJ_SCALE_LEVELS;
     l->mode = TRAJ_MODE_INVALID;
 }
 
@@ -111,6 +115,15 @@ fw_status_t traj_lspb_init_line(traj_lspb_t *lspb, const traj_lspb_cfg_t *cfg, f
     return init_common(lspb, cfg, traj_path_init_line(&lspb->path, D_m, theta_rad));
 }
 
+void traj_lspb_start_sched(traj_lspb_t *l, const traj_sched_t *sched, traj_lspb_mode_t mode)
+{
+    l->sched = *sched;
+    l->seg = 0u;
+    l->seg_tick = 0u;
+    l->ticks_left = sched->ticks;
+    l->mode = mode;
+}
+
 /* Pause requested while running: switch to the stop schedule, or finish the nominal if the
  * stop would not end before s = 1 (the nominal already lands there at rest). */
 static void start_stop(traj_lspb_t *l)
@@ -126,18 +139,15 @@ static void start_stop(traj_lspb_t *l)
         l->u *= Ki;
         l->w *= Ki;
         l->a *= (int32_t)K;
-        l->sched = brake;
-        l->seg = 0u;
-        l->seg_tick = 0u;
-        l->ticks_left = brake.ticks;
-        l->mode = (brake.ticks == 0u) ? TRAJ_MODE_HOLD : TRAJ_MODE_BRAKE;
+        l->refine = K;
+        traj_lspb_start_sched(l, &brake, (brake.ticks == 0u) ? TRAJ_MODE_HOLD : TRAJ_MODE_BRAKE);
     } else {
         l->mode = TRAJ_MODE_FINISH;
     }
 }
 
-/* One tick of the schedule: a_k from the current piece, u += a, w += u (exact integers). */
-static void advance(traj_lspb_t *l)
+/* Skip the finished pieces: afterwards seg is the piece of the next tick (or nseg). */
+static void skip_done_pieces(traj_lspb_t *l)
 {
     for (uint32_t i = 0u; (i < TRAJ_SCHED_MAX_SEGS) && (l->seg < l->sched.nseg) &&
                           (l->seg_tick >= l->sched.seg[l->seg].n);
@@ -145,6 +155,29 @@ static void advance(traj_lspb_t *l)
         l->seg++;
         l->seg_tick = 0u;
     }
+}
+
+int32_t traj_lspb_next_accel(const traj_lspb_t *l)
+{
+    uint32_t seg = l->seg;
+    uint32_t seg_tick = l->seg_tick;
+    for (uint32_t i = 0u; (i < TRAJ_SCHED_MAX_SEGS) && (seg < l->sched.nseg) &&
+                          (seg_tick >= l->sched.seg[seg].n);
+         i++) {
+        seg++;
+        seg_tick = 0u;
+    }
+    if (seg >= l->sched.nseg) {
+        return 0; /* past the schedule: cruise (SCALE) or at rest */
+    }
+    const traj_seg_t *sg = &l->sched.seg[seg];
+    return sg->a0 + sg->da * (int32_t)seg_tick;
+}
+
+/* One tick of the schedule: a_k from the current piece, u += a, w += u (exact integers). */
+static void advance(traj_lspb_t *l)
+{
+    skip_done_pieces(l);
     int32_t a = 0;
     if (l->seg < l->sched.nseg) {
         const traj_seg_t *sg = &l->sched.seg[l->seg];
@@ -157,12 +190,13 @@ static void advance(traj_lspb_t *l)
     if (l->ticks_left > 0u) {
         l->ticks_left--;
     }
-    if (l->ticks_left == 0u) {
-        if (l->mode == TRAJ_MODE_BRAKE) {
+    if ((l->ticks_left == 0u) && (l->mode != TRAJ_MODE_SCALE)) { /* SCALE cruises on at a = 0 */
+        if ((l->mode == TRAJ_MODE_BRAKE) && !(l->landing && (l->w == l->plan.W))) {
             l->mode = TRAJ_MODE_HOLD; /* u == 0 here by construction (traj_plan_brake) */
         } else {
             l->mode = TRAJ_MODE_DONE; /* u == 0 and w == W: s lands on 1 */
         }
+        l->landing = false;
     }
 }
 
@@ -171,6 +205,7 @@ static traj_lspb_phase_t phase_of(const traj_lspb_t *l)
     traj_lspb_phase_t ph = TRAJ_LSPB_CRUISE;
     switch (l->mode) {
     case TRAJ_MODE_RUN:
+    case TRAJ_MODE_SCALE:
         ph = (l->a > 0) ? TRAJ_LSPB_ACCEL : ((l->a < 0) ? TRAJ_LSPB_DECEL : TRAJ_LSPB_CRUISE);
         break;
     case TRAJ_MODE_BRAKE:
@@ -206,7 +241,34 @@ static void update_outputs(traj_lspb_t *l, bool moved)
     l->sddot = moved ? l->plan.q_a * (fw_real)l->a : FW_R(0.0);
 }
 
+/* The time-scale step of a request: floor(k TRAJ_SCALE_LEVELS), k clamped into [0, 1], 0 for
+ * NaN. *st: FW_ERR_NANINF / FW_ERR_ARG for a non-finite / out-of-range k. */
+static uint32_t scale_level(fw_real k, fw_status_t *st)
+{
+    *st = FW_OK;
+    if (!fw_isfinite(k)) {
+        *st = FW_ERR_NANINF;
+        return (k > FW_R(0.0)) ? TRAJ_SCALE_LEVELS : 0u; /* +Inf is "no limit", NaN a stop */
+    }
+    if ((k < FW_R(0.0)) || (k > FW_R(1.0))) {
+        *st = FW_ERR_ARG;
+    }
+    if (!(k > FW_R(0.0))) {
+        return 0u;
+    }
+    if (k >= FW_R(1.0)) {
+        return TRAJ_SCALE_LEVELS;
+    }
+    return (uint32_t)fw_floor(k * (fw_real)TRAJ_SCALE_LEVELS); /* < LEVELS: k < 1 */
+}
+
 fw_status_t traj_lspb_advance(traj_lspb_t *lspb, bool pause_requested, traj_lspb_sample_t *out)
+{
+    return traj_lspb_advance_scaled(lspb, pause_requested, FW_R(1.0), out);
+}
+
+fw_status_t traj_lspb_advance_scaled(traj_lspb_t *lspb, bool pause_requested, fw_real k,
+                                     traj_lspb_sample_t *out)
 {
     FW_CHECK((lspb != NULL) && (out != NULL), FW_ERR_ARG);
     traj_lspb_t *l = lspb;
@@ -220,10 +282,19 @@ fw_status_t traj_lspb_advance(traj_lspb_t *lspb, bool pause_requested, traj_lspb
         out->ticks_left = 0u;
         FW_FAULT(FW_ERR_STATE);
     }
+    fw_status_t st_k = FW_OK;
+    const uint32_t level = scale_level(k, &st_k);
+    const bool stop = pause_requested || (level == 0u); /* k = 0 freezes s as a pause does */
     fw_status_t st = FW_OK;
-    if ((l->mode == TRAJ_MODE_RUN) && pause_requested) {
+    if ((l->mode == TRAJ_MODE_RUN) && stop) {
         start_stop(l);
-    } else if ((l->mode == TRAJ_MODE_HOLD) && !pause_requested && (l->a == 0)) {
+    } else if (l->mode == TRAJ_MODE_SCALE) {
+        if (stop) {
+            traj_scale_stop(l);
+        } else {
+            traj_scale_update(l, level);
+        }
+    } else if ((l->mode == TRAJ_MODE_HOLD) && !stop && (l->a == 0)) {
         st = plan_from_rest(l); /* §3.4.2 resume: rebuild from (s, 0) with the current bounds */
         if (st != FW_OK) {
             l->mode = TRAJ_MODE_HOLD;
@@ -231,8 +302,12 @@ fw_status_t traj_lspb_advance(traj_lspb_t *lspb, bool pause_requested, traj_lspb
     } else {
         /* BRAKE and FINISH run to their end; DONE stays */
     }
+    if ((l->mode == TRAJ_MODE_RUN) && (level < TRAJ_SCALE_LEVELS)) {
+        traj_scale_enter(l, level); /* may stay RUN (the cap is above the plan), or FINISH */
+    }
+    l->level = level;
     const bool moving = (l->mode == TRAJ_MODE_RUN) || (l->mode == TRAJ_MODE_BRAKE) ||
-                        (l->mode == TRAJ_MODE_FINISH);
+                        (l->mode == TRAJ_MODE_FINISH) || (l->mode == TRAJ_MODE_SCALE);
     if (moving) {
         advance(l);
     } else {
@@ -245,14 +320,20 @@ fw_status_t traj_lspb_advance(traj_lspb_t *lspb, bool pause_requested, traj_lspb
     out->sddot = l->sddot;
     out->phase = phase_of(l); /* the landing tick of a move (stop) already reads DONE (HOLD) */
     out->ticks_left = l->ticks_left;
-    return st;
+    return (st != FW_OK) ? st : st_k;
 }
 
 fw_status_t traj_lspb_step(traj_lspb_t *lspb, bool pause_requested, traj_lspb_out_t *out)
 {
+    return traj_lspb_step_scaled(lspb, pause_requested, FW_R(1.0), out);
+}
+
+fw_status_t traj_lspb_step_scaled(traj_lspb_t *lspb, bool pause_requested, fw_real k,
+                                  traj_lspb_out_t *out)
+{
     FW_CHECK((lspb != NULL) && (out != NULL), FW_ERR_ARG);
     traj_lspb_sample_t smp;
-    const fw_status_t st = traj_lspb_advance(lspb, pause_requested, &smp);
+    const fw_status_t st = traj_lspb_advance_scaled(lspb, pause_requested, k, &smp);
     out->s = smp.s;
     out->sdot = smp.sdot;
     out->sddot = smp.sddot;

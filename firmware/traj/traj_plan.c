@@ -1,6 +1,6 @@
 /*
- * traj_plan.c - LSPB building blocks (§3.4.2): progress-space bounds, the whole-tick
- * jerk-limited rest-to-rest plan and the stop (pause) schedule.
+ * traj_plan.c - LSPB building blocks (§3.4.2): progress-space bounds and the whole-tick
+ * jerk-limited rest-to-rest plan. Stops and speed changes are in traj_speed.c.
  *
  * Discrete model (thesis §3.4.2, "discrete-time realization"): at tick k the acceleration
  * a_k is applied, sdot_k = sdot_{k-1} + dt a_k, s_k = s_{k-1} + dt sdot_k, with
@@ -8,22 +8,16 @@
  * velocity u and position w are exact integers: u_k = u_{k-1} + a_k, w_k = w_{k-1} + u_k.
  * The nominal acceleration moves by at most one quantum per tick, and q_a <= sdddot_max dt:
  * the jerk bound holds on every tick by construction, and plans end on exact integers (no
- * drift). A stop refines the quantum by a power of two K (exact: every value of s, sdot and
- * sddot is unchanged) and then moves by rho <= sdddot_max dt / q' sub-quanta per tick.
+ * drift). A stop or speed change refines the quantum by a power of two K (exact: every value
+ * of s, sdot and sddot is unchanged) and then moves by rho <= sdddot_max dt / q' sub-quanta
+ * per tick (traj_speed.c).
  */
-#include "traj.h"
+#include "traj_internal.h"
 
 #include "fw_fault.h"
 
-/* Largest |acceleration| [sub-quanta] of a stop, 2^29: the jerk step (<= 2 P) and every
- * schedule value stay inside int32 and every product of the closed forms inside int64. */
-#define PLAN_A_BRAKE_CAP 536870912
 /* Rounding of the continuous solution is repaired by at most this many single-tick bumps. */
 #define PLAN_FIXUP_ITERS 8u
-/* Bisection steps of the stop's peak search over [0, 2^29]. */
-#define PLAN_BISECT_ITERS 32u
-/* A stop refines the units until a nominal peak spans at least this many sub-quanta. */
-#define PLAN_SUBQUANTA 1024u
 
 fw_status_t traj_lspb_limits(const traj_lspb_cfg_t *cfg, fw_real D_m, fw_real theta_rad,
                              traj_lspb_lim_t *lim)
@@ -108,7 +102,7 @@ static void seg_advance(const traj_seg_t *sg, int64_t *u, int64_t *w)
     *u += n * a0 + da * ((n * (n - 1)) / 2);
 }
 
-static void sched_clear(traj_sched_t *sc)
+void traj_sched_clear(traj_sched_t *sc)
 {
     for (uint32_t i = 0u; i < TRAJ_SCHED_MAX_SEGS; i++) {
         sc->seg[i].n = 0u;
@@ -121,7 +115,7 @@ static void sched_clear(traj_sched_t *sc)
     sc->dw = 0;
 }
 
-static void sched_add(traj_sched_t *sc, int64_t n, int64_t a0, int32_t da)
+void traj_sched_add(traj_sched_t *sc, int64_t n, int64_t a0, int32_t da)
 {
     if ((sc->nseg < TRAJ_SCHED_MAX_SEGS) && (n > 0)) {
         traj_seg_t *sg = &sc->seg[sc->nseg];
@@ -133,7 +127,7 @@ static void sched_add(traj_sched_t *sc, int64_t n, int64_t a0, int32_t da)
 }
 
 /* Totals of a schedule started at velocity u0: ticks, du, dw. */
-static void sched_totals(traj_sched_t *sc, int64_t u0)
+void traj_sched_totals(traj_sched_t *sc, int64_t u0)
 {
     int64_t u = u0;
     int64_t w = 0;
@@ -182,7 +176,7 @@ fw_status_t traj_plan_rest_to_rest(fw_real s0, fw_real s1, const traj_lspb_lim_t
                                    traj_plan_t *plan, traj_sched_t *sched)
 {
     FW_CHECK((lim != NULL) && (plan != NULL) && (sched != NULL), FW_ERR_ARG);
-    sched_clear(sched);
+    traj_sched_clear(sched);
     FW_CHECK(fw_isfinite(s0) && fw_isfinite(s1) && fw_isfinite(dt), FW_ERR_NANINF);
     FW_CHECK((s0 >= FW_R(0.0)) && (s1 <= FW_R(1.0)) && (s0 < s1) && (dt > FW_R(0.0)), FW_ERR_ARG);
     const fw_real V = lim->sdot_max;
@@ -230,126 +224,20 @@ fw_status_t traj_plan_rest_to_rest(fw_real s0, fw_real s1, const traj_lspb_lim_t
         }
     }
     FW_CHECK(ok, FW_ERR_NOCONV);
-    plan->a_brake = plan->a_peak; /* set by traj_plan_brake for a stop */
+    plan->a_brake = plan->a_peak; /* set by traj_plan_refine for a stop or speed change */
+    plan->a_step = 1;              /* the nominal moves its acceleration by one quantum */
     /* Schedule: ramp up, hold, ramp down, cruise, and the mirror image. */
     const int64_t nr = (int64_t)plan->n_r;
     const int64_t nh = (int64_t)plan->n_h;
-    sched_add(sched, nr, 1, 1);            /* 1, 2, ..., n_r */
-    sched_add(sched, nh, nr, 0);           /* n_r held */
-    sched_add(sched, nr - 1, nr - 1, -1);  /* n_r - 1, ..., 1 */
-    sched_add(sched, (int64_t)plan->n_c, 0, 0);
-    sched_add(sched, nr, -1, -1);          /* -1, ..., -n_r */
-    sched_add(sched, nh, -nr, 0);
-    sched_add(sched, nr - 1, -(nr - 1), 1); /* -(n_r - 1), ..., -1 */
-    sched_totals(sched, 0);
+    traj_sched_add(sched, nr, 1, 1);            /* 1, 2, ..., n_r */
+    traj_sched_add(sched, nh, nr, 0);           /* n_r held */
+    traj_sched_add(sched, nr - 1, nr - 1, -1);  /* n_r - 1, ..., 1 */
+    traj_sched_add(sched, (int64_t)plan->n_c, 0, 0);
+    traj_sched_add(sched, nr, -1, -1);          /* -1, ..., -n_r */
+    traj_sched_add(sched, nh, -nr, 0);
+    traj_sched_add(sched, nr - 1, -(nr - 1), 1); /* -(n_r - 1), ..., -1 */
+    traj_sched_totals(sched, 0);
     FW_CHECK((sched->du == 0) && (sched->dw == plan->W) && (sched->ticks == plan_ticks(plan)),
              FW_ERR_STATE);
-    return FW_OK;
-}
-
-/* Sum of the stop's ramps for peak deceleration p (sub-quanta), see traj_plan_brake:
- * down a0 - i rho (i = 1..n_d - 1) then -p; up -p + i rho (i = 1..n_u). */
-static int64_t brake_ramps(int64_t a0, int64_t p, int64_t rho, int64_t *n_d, int64_t *n_u)
-{
-    *n_d = (a0 + p + rho - 1) / rho; /* ceil((a0 + p)/rho), 0 when a0 = -p */
-    *n_u = (p > 0) ? ((p + rho - 1) / rho - 1) : 0;
-    int64_t sum = 0;
-    if (*n_d >= 1) {
-        const int64_t n = *n_d - 1;
-        sum += n * a0 - rho * ((n * (n + 1)) / 2) - p;
-    }
-    sum += -(*n_u) * p + rho * (((*n_u) * (*n_u + 1)) / 2);
-    return sum;
-}
-
-fw_status_t traj_plan_brake(const traj_plan_t *plan, const traj_lspb_lim_t *lim, fw_real dt,
-                            int64_t u0, int32_t a0, traj_plan_t *bplan, traj_sched_t *sched,
-                            uint32_t *K)
-{
-    FW_CHECK((plan != NULL) && (lim != NULL) && (bplan != NULL) && (sched != NULL) && (K != NULL),
-             FW_ERR_ARG);
-    sched_clear(sched);
-    *bplan = *plan;
-    *K = 1u;
-    FW_CHECK((u0 >= 0) && (a0 >= -plan->a_peak) && (a0 <= plan->a_peak), FW_ERR_STATE);
-    /* Finer units, by a power of two so every product below is the same number:
-     * q' = q/K exactly, integers times K exactly. K n_r >= 1024 puts the deceleration within
-     * 1/1024 of the nominal peak of sddot_max. K n_r < 2048 (or K = 1) keeps every product
-     * of the stop schedule below 2^50 for plans up to TRAJ_LSPB_MAX_TICKS. */
-    uint32_t k = 1u;
-    for (uint32_t i = 0u; (i < 10u) && (k * plan->n_r < PLAN_SUBQUANTA); i++) {
-        k *= 2u;
-    }
-    const int64_t Ki = (int64_t)k;
-    bplan->W = plan->W * Ki;
-    bplan->q_s = plan->q_s / (fw_real)k;
-    bplan->q_v = plan->q_v / (fw_real)k;
-    bplan->q_a = plan->q_a / (fw_real)k;
-    const int64_t a = (int64_t)a0 * Ki;
-    const int64_t u = u0 * Ki;
-    /* Peak deceleration P and jerk step rho in sub-quanta: P q' <= sddot_max,
-     * rho q' <= sdddot_max dt (rho >= K: the nominal's own step). */
-    const int64_t peak_nom = (int64_t)plan->a_peak * Ki;
-    int64_t P = peak_nom;
-    const fw_real pf = fw_floor(lim->sddot_max / bplan->q_a);
-    if (pf > (fw_real)P) {
-        P = (pf >= (fw_real)PLAN_A_BRAKE_CAP) ? PLAN_A_BRAKE_CAP : (int64_t)pf;
-    }
-    for (uint32_t i = 0u; (i < 4u) && (P > peak_nom) && ((fw_real)P * bplan->q_a > lim->sddot_max);
-         i++) {
-        P--;
-    }
-    int64_t rho = Ki;
-    const int64_t rho_cap = 2 * P; /* +P -> -P in one tick at most */
-    const fw_real rf = fw_floor(lim->sdddot_max * dt / bplan->q_a);
-    if (rf > (fw_real)rho) {
-        rho = (rf >= (fw_real)rho_cap) ? rho_cap : (int64_t)rf;
-    }
-    for (uint32_t i = 0u; (i < 4u) && (rho > Ki) && ((fw_real)rho * bplan->q_a > lim->sdddot_max * dt);
-         i++) {
-        rho--;
-    }
-    bplan->a_brake = (int32_t)P;
-    /* §3.4.2 pause: sddot -> -sddot_max until sdot -> 0, at most rho per tick:
-     * ramp a0 - rho, a0 - 2 rho, ... down to -p; hold -p; ramp -p + rho, ... up to 0,
-     * with one extra tick at -r inserted where it fits between its neighbours. Landing on
-     * u = 0 exactly needs p h + r = E(p) = u0 + (sum of both ramps), 0 <= r < p; E is
-     * non-increasing in p and the fastest stop takes the largest p with E(p) >= 0. */
-    int64_t n_d = 0;
-    int64_t n_u = 0;
-    int64_t lo = (a < 0) ? -a : 0;
-    FW_CHECK(u + brake_ramps(a, lo, rho, &n_d, &n_u) >= 0, FW_ERR_STATE); /* cannot stop */
-    int64_t hi = P;
-    for (uint32_t i = 0u; (i < PLAN_BISECT_ITERS) && (lo < hi); i++) {
-        const int64_t mid = lo + (hi - lo + 1) / 2;
-        if (u + brake_ramps(a, mid, rho, &n_d, &n_u) >= 0) {
-            lo = mid;
-        } else {
-            hi = mid - 1;
-        }
-    }
-    const int64_t p = lo;
-    const int64_t E = u + brake_ramps(a, p, rho, &n_d, &n_u);
-    if (p == 0) {
-        FW_CHECK((E == 0) && (u == 0) && (a <= rho), FW_ERR_STATE); /* already at rest */
-    } else {
-        const int64_t h = E / p;
-        const int64_t r = E % p;
-        const int32_t step = (int32_t)rho;
-        FW_CHECK(h <= (int64_t)(4u * TRAJ_LSPB_MAX_TICKS), FW_ERR_STATE);
-        sched_add(sched, n_d - 1, a - rho, -step);
-        sched_add(sched, h + ((n_d >= 1) ? 1 : 0), -p, 0);
-        if (r > 0) {
-            const int64_t is = (p - r) / rho; /* -p + is rho <= -r < -p + (is + 1) rho */
-            sched_add(sched, is, -p + rho, step);
-            sched_add(sched, 1, -r, 0);
-            sched_add(sched, n_u - is, -p + (is + 1) * rho, step);
-        } else {
-            sched_add(sched, n_u, -p + rho, step);
-        }
-    }
-    sched_totals(sched, u);
-    FW_CHECK(sched->du == -u, FW_ERR_STATE);
-    *K = k;
     return FW_OK;
 }
