@@ -16,6 +16,12 @@
  * lags the servo; the measured q and dq feed the safety path (distances, S_p, robot-state
  * checks) and the following-error monitor.
  *
+ * Speed and separation monitoring (DESIGN 13, cfg->safety.sup.ssm): CONTINUOUS bounds the task
+ * speed every tick through the time scale k (ctrl_ssm.c: the largest speed whose S_p fits the
+ * separation, mapped through the path speed of the TCP and the fastest proxy point toward the
+ * person; the LSPB runs on the scaled clock, the vector field is scaled by the same k); HOLD is
+ * the protective stop. STOP_ONLY is the stop-and-go of before (resume speed chosen at release).
+ *
  * Frames: W world, B base (T_W_B), T tool centre point. Units SI. Timers in whole ticks.
  * Every struct is owned by the caller; nothing allocates; the work per tick has a fixed worst
  * case (every loop bounded at compile time in the modules it calls).
@@ -59,6 +65,27 @@ typedef enum {
 #define FW_CTRL_MON_QDDOT (1u << 8)    /* the joint-acceleration guard limited the command */
 #define FW_CTRL_MON_TRACK_ERR (1u << 9) /* |q_ref - q| above track_err_max (following error) */
 #define FW_CTRL_MON_TARGET (1u << 10)  /* target invalid or unreachable */
+
+/* Which term binds the SSM speed bound v_allow (ctrl_ssm.c), in fw_ctrl_telemetry_t.ssm_bind:
+ * with S_p(v) = v_h (T_r + T_s) + v T_r + S_s + C + Z_d + Z_r, the bound is the largest v with
+ * max(S_p(v), r_stop + v T_r + S_s) <= d - margin. */
+typedef enum {
+    FW_CTRL_SSM_BIND_NONE = 0,      /* k = 1: the separation allows the task's full speed */
+    FW_CTRL_SSM_BIND_HUMAN = 1,     /* S_p binds; its largest term is v_h (T_r + T_s) */
+    FW_CTRL_SSM_BIND_REACTION = 2,  /* S_p binds; largest term v T_r (robot during the reaction) */
+    FW_CTRL_SSM_BIND_STOPPING = 3,  /* S_p binds; largest term S_s (robot stopping distance) */
+    FW_CTRL_SSM_BIND_MARGINS = 4,   /* S_p binds; largest term C + Z_d + Z_r */
+    FW_CTRL_SSM_BIND_R_STOP = 5,    /* r_stop binds: the robot must stop outside r_stop + margin */
+    FW_CTRL_SSM_BIND_NO_MOTION = 6, /* v_allow = 0: separation at or below max(r_stop, S_p(0)) + margin */
+    FW_CTRL_SSM_BIND_COUNT
+} fw_ctrl_ssm_bind_t;
+
+/* SSM values of this tick, from before the safety step to the bound after it (ctrl_ssm.c). */
+typedef struct {
+    fw_real v_nom;                            /* the task's fastest point speed toward the
+                                                 person at k = 1 [m/s] (max over v_vol) */
+    fw_real v_vol[SAFETY_NUM_HUMAN_CAPSULES]; /* the same toward each human volume [m/s] */
+} fw_ctrl_ssm_state_t;
 
 typedef struct {
     uint32_t scenario;           /* 1..5: S1..S5 (labels the run; behaviour is in the fields) */
@@ -124,6 +151,10 @@ typedef struct {
     fw_real S_p;                   /* ISO/TS 15066 protective separation distance [m] */
     fw_real v_r;                   /* robot speed toward the person [m/s] */
     fw_real v_allow;               /* SSM speed bound of the task at this separation [m/s] (1e3: none) */
+    fw_real k_ssm;                 /* SSM time scale k in [0, 1] of the task (1: not limited; STOP_ONLY: 1) */
+    uint8_t ssm_bind;              /* fw_ctrl_ssm_bind_t: the term that binds v_allow */
+    fw_real v_ssm_nom;             /* fastest point speed toward the person at k = 1 [m/s] */
+    fw_real r_caution_eff;         /* caution radius the supervisor used [m] (CONTINUOUS: where k < 1) */
     fw_vec3_t w_rob_W;             /* witness on the robot [m, W] */
     fw_vec3_t w_hum_W;             /* witness on the person [m, W] */
     uint8_t w_link;                /* robot link of the witness (0..7) */
@@ -187,6 +218,7 @@ typedef struct {
     uint32_t done_count;          /* LSPB completion: ticks inside accept_radius after DONE */
     bool completed;
     bool in_resume_cycle;         /* a HOLD was entered and has not yet returned to TRACK */
+    fw_ctrl_ssm_state_t ssm;      /* speed and separation monitoring between ticks */
     fw_real q_meas_last[FW_CTRL_NJ]; /* last measured q (used while the robot stream is stale) */
 } fw_ctrl_t;
 

@@ -130,6 +130,9 @@ fw_status_t fw_ctrl_cfg_default(fw_ctrl_cfg_t *cfg, uint32_t scenario, fw_real d
     cfg->safety.human.tracking_enabled = human;
     /* S4 freezes the LSPB phase (STOP/RELEASE); S2 and S5 keep reshaping in the null space. */
     cfg->safety.sup.hold_policy = (scenario == 4u) ? SAFETY_HOLD_FREEZE : SAFETY_HOLD_RESHAPE;
+    /* DESIGN 13: continuous SSM (the speed follows the separation, HOLD is the protective stop);
+     * scenario key safety.ssm = stop_only restores the stop-and-go of before */
+    cfg->safety.sup.ssm = SAFETY_SSM_CONTINUOUS;
     return FW_OK;
 }
 

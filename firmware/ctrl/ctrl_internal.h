@@ -10,14 +10,31 @@ fw_tf_t ctrl_goal_pose_B(const fw_ctrl_cfg_t *cfg, fw_vec3_t goal_p_W, const fw_
 fw_status_t ctrl_goal_check(const fw_ctrl_cfg_t *cfg, fw_vec3_t goal_p_W);
 /* Start the time law of cfg->task from the TCP pose T_B_tcp toward c->T_B_goal. */
 fw_status_t ctrl_task_start(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp);
+/* The SSM speed bound of this tick (ctrl_ssm.c). */
+typedef struct {
+    fw_real v_allow; /* largest allowed speed toward the person [m/s] (FW_REAL_MAX: none) */
+    fw_real k;       /* time scale of the task in [0, 1] (CONTINUOUS), 1 in STOP_ONLY */
+    uint8_t bind;    /* fw_ctrl_ssm_bind_t */
+} ctrl_ssm_out_t;
+
 /* Reference sample and task twist (stages 5-6): xdot [m/s, rad/s, B] after the overrun scale
- * eta, the caps and the rate limiter. Fills the task fields of tel. */
+ * eta, the caps and the rate limiter, with the SSM bound ssm. Fills the task fields of tel. */
 fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
-                            fw_ctrl_telemetry_t *tel);
-/* Largest TCP speed [m/s] whose protective separation distance fits the separation d [m] less
- * margin [m] (ctrl_ssm.c); FW_REAL_MAX without S_p or without a person. */
+                            const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real eta,
+                            fw_real xdot[6], fw_ctrl_telemetry_t *tel);
+/* Largest speed [m/s] whose protective separation distance fits the separation d [m] less
+ * margin [m], S_p(v) <= d - margin (ctrl_ssm.c); FW_REAL_MAX without S_p or without a person. */
 fw_real ctrl_ssm_speed_limit(const fw_ctrl_cfg_t *cfg, fw_real d, fw_real margin);
+/* Before the safety step (CONTINUOUS): the task's speed toward each of the person's volumes
+ * at k = 1, from the reference frames f (NULL: none this tick) and the volumes of the last good
+ * frame, and from it each volume's caution radius for the safety step [m] (STOP_ONLY, and the
+ * fixed-TCP task: r_caution for every volume, the fixed band). */
+void ctrl_ssm_prepare(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const kin_frames_t *f,
+                      fw_real r_caution_vol[SAFETY_NUM_HUMAN_CAPSULES]);
+/* After the safety step: v_allow at the conditioned separation, k, the binding term; fills the
+ * SSM telemetry. */
+ctrl_ssm_out_t ctrl_ssm_bound(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const safety_out_t *so,
+                              fw_ctrl_telemetry_t *tel);
 /* dq decelerated toward rest by at most ddq_stop dt per joint, direction kept (hold-last-safe
  * and controlled stops, DESIGN section 3). */
 void ctrl_decelerate(const fw_ctrl_cfg_t *cfg, const fw_real dq_prev[FW_CTRL_NJ], fw_real dq_out[FW_CTRL_NJ]);

@@ -48,7 +48,7 @@ fw_status_t ctrl_task_start(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_
 }
 
 static fw_status_t vfield_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T,
-                                const safety_sup_out_t *gate, fw_real v_allow, fw_real raw[6],
+                                const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real raw[6],
                                 fw_ctrl_telemetry_t *tel)
 {
     traj_vfield_in_t in;
@@ -59,9 +59,18 @@ static fw_status_t vfield_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw
     in.R_tgt_B = c->T_B_goal.R;
     in.hold = !gate->task_enabled; /* the supervisor gate: zero twist, timers frozen */
     const fw_status_t st = traj_vfield_step(&c->vfield, &in, &out);
-    /* the field's speed, scaled by the supervisor and capped at the SSM speed (direction kept) */
+    /* the field's speed, scaled by the supervisor and by the SSM bound (direction kept):
+     * CONTINUOUS the time scale k of the fastest point toward the person (ctrl_ssm.c),
+     * STOP_ONLY a cap of the TCP speed at v_allow */
     const fw_real v = gate->speed_scale * fw_v3_norm(out.v_B);
-    const fw_real k = (v > v_allow) ? v_allow / v : FW_R(1.0);
+    const bool continuous = (cfg->safety.sup.ssm == SAFETY_SSM_CONTINUOUS);
+    fw_real k = (v > ssm->v_allow) ? ssm->v_allow / v : FW_R(1.0);
+    if (continuous) {
+        /* k scales the speed the field commands after the twist cap (the speed k was computed
+         * for, ctrl_ssm.c): k min(1, cap / v); k = 1 leaves the field as it is */
+        k = (ssm->k < FW_R(1.0)) ? ssm->k * ((v > cfg->caps.v_max) ? cfg->caps.v_max / v : FW_R(1.0))
+                                 : FW_R(1.0);
+    }
     for (uint32_t i = 0u; i < 3u; i++) {
         raw[i] = k * gate->speed_scale * out.v_B.v[i];
         raw[i + 3u] = gate->speed_scale * out.w_B.v[i];
@@ -74,22 +83,25 @@ static fw_status_t vfield_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw
 }
 
 static fw_status_t lspb_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T,
-                              const safety_sup_out_t *gate, fw_real v_allow, fw_real raw[6],
+                              const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real raw[6],
                               fw_ctrl_telemetry_t *tel)
 {
     traj_lspb_out_t out;
-    if ((gate->from == SAFETY_MODE_HOLD) && (gate->mode == SAFETY_MODE_RECOVERY)) {
-        /* Resume (§3.4.2): the rest of the move is re-planned from (s, 0) on this tick, with
-         * its speed bounded by what the separation allows (ctrl_ssm.c), so the resumed motion
-         * does not raise S_p above the distance and stop again. */
+    const bool continuous = (cfg->safety.sup.ssm == SAFETY_SSM_CONTINUOUS);
+    if (!continuous && (gate->from == SAFETY_MODE_HOLD) && (gate->mode == SAFETY_MODE_RECOVERY)) {
+        /* STOP_ONLY resume (§3.4.2): the rest of the move is re-planned from (s, 0) on this
+         * tick, with its speed bounded by what the separation allows (ctrl_ssm.c), so the
+         * resumed motion does not raise S_p above the distance and stop again. */
         traj_lspb_cfg_t lim = cfg->lspb;
-        lim.v_max = fw_clamp(v_allow, FW_R(0.01), cfg->lspb.v_max);
+        lim.v_max = fw_clamp(ssm->v_allow, FW_R(0.01), cfg->lspb.v_max);
         (void)traj_lspb_set_limits(&c->lspb, &lim);
     }
     /* Pause semantics (§3.4.2, §4.4.6): the phase s decelerates and then holds while the gate
      * is closed; the LSPB's own jerk-limited re-plan is the resume, so speed_scale is not
-     * applied on top of it (that would break the s <-> time relation). */
-    fw_status_t st = traj_lspb_step(&c->lspb, !gate->task_enabled, &out);
+     * applied on top of it (that would break the s <-> time relation). CONTINUOUS: the phase
+     * runs on the time-scaled clock k of the SSM bound (traj_scale.c); the path is the same. */
+    fw_status_t st = continuous ? traj_lspb_step_scaled(&c->lspb, !gate->task_enabled, ssm->k, &out)
+                                : traj_lspb_step(&c->lspb, !gate->task_enabled, &out);
     fw_real e[6];
     if (st == FW_OK) {
         st = kin_pose_error(&out.T_B_des, T, FW_PI, e);
@@ -133,14 +145,14 @@ static fw_status_t lock_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_t
 }
 
 fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
-                            fw_ctrl_telemetry_t *tel)
+                            const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real eta,
+                            fw_real xdot[6], fw_ctrl_telemetry_t *tel)
 {
     fw_real raw[6] = {FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0)};
     fw_status_t st;
     switch (cfg->task) {
-    case FW_CTRL_TASK_VFIELD: st = vfield_twist(c, cfg, T_B_tcp, gate, v_allow, raw, tel); break;
-    case FW_CTRL_TASK_LSPB: st = lspb_twist(c, cfg, T_B_tcp, gate, v_allow, raw, tel); break;
+    case FW_CTRL_TASK_VFIELD: st = vfield_twist(c, cfg, T_B_tcp, gate, ssm, raw, tel); break;
+    case FW_CTRL_TASK_LSPB: st = lspb_twist(c, cfg, T_B_tcp, gate, ssm, raw, tel); break;
     case FW_CTRL_TASK_FIXED_TCP: st = lock_twist(c, cfg, T_B_tcp, raw, tel); break;
     default: st = FW_ERR_ARG; break;
     }

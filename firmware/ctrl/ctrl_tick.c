@@ -195,6 +195,7 @@ fw_status_t fw_ctrl_tick(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_i
         fw_fault_clear();
     }
     sin.internal_fault = (fw_fault_get().count != 0u);
+    ctrl_ssm_prepare(c, cfg, (st == FW_OK) ? &f : NULL, sin.r_caution_vol); /* SSM: CAUTION where k < 1 */
     (void)safety_step(&c->safety, &cfg->safety, &sin, &so); /* any failure ends in FAULT inside */
     fill_safety_telemetry(&so, tel);
     mon |= (so.data_cause != SAFETY_CAUSE_NONE) ? FW_CTRL_MON_STREAM : 0u;
@@ -203,10 +204,8 @@ fw_status_t fw_ctrl_tick(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_i
     fw_real xdot[6] = {FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0)};
     if (st == FW_OK) {
         const fw_real eta = overrun_prev ? cfg->overrun_gain : FW_R(1.0);
-        const fw_real margin = cfg->safety.sup.r_release - cfg->safety.sup.r_stop;
-        const fw_real v_allow = ctrl_ssm_speed_limit(cfg, so.d_cond, margin);
-        tel->v_allow = fw_min(v_allow, FW_R(1e3));
-        (void)ctrl_task_twist(c, cfg, &f.T_B_T, &so.sup, v_allow, eta, xdot, tel);
+        const ctrl_ssm_out_t ssm = ctrl_ssm_bound(c, cfg, &so, tel); /* v_allow, k (ctrl_ssm.c) */
+        (void)ctrl_task_twist(c, cfg, &f.T_B_T, &so.sup, &ssm, eta, xdot, tel);
     }
 
     /* 7-10. secondary bias (posture, joint limits, repulsion), null-space projection with the

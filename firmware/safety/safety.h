@@ -325,6 +325,16 @@ fw_status_t safety_sp_compute(const safety_sp_cfg_t *cfg, const kin_frames_t *f,
 /* ----------------------------------------------------- supervisor (safety_supervisor.c) */
 typedef enum { SAFETY_HOLD_FREEZE = 0, SAFETY_HOLD_RESHAPE = 1 } safety_hold_policy_t;
 
+/* Speed and separation monitoring (DESIGN 13). STOP_ONLY: the classic bands, CAUTION below the
+ * fixed r_caution with its distance speed map, a RECOVERY ramp aborted when the separation
+ * drops below the release radius. CONTINUOUS: the controller bounds the task speed every tick
+ * (the largest speed whose S_p fits the separation, ctrl_ssm.c) and hands the supervisor the
+ * separation below which that bound is below the task's own speed (r_caution_eff_um): CAUTION
+ * is where the speed is limited (speed_scale 1 there: the bound does the slowing), HOLD stays
+ * for the stop band (max(r_stop, S_p(v_r)), the protective stop) and faults, and RECOVERY
+ * returns to HOLD only in the stop band (the bound keeps the speed in check above it). */
+typedef enum { SAFETY_SSM_CONTINUOUS = 0, SAFETY_SSM_STOP_ONLY = 1 } safety_ssm_t;
+
 /* Output flags. */
 #define SAFETY_FLAG_TRANSITION (1u << 0) /* the mode changed this tick */
 #define SAFETY_FLAG_STOP_BAND (1u << 1)  /* d <= effective stop radius */
@@ -333,7 +343,7 @@ typedef enum { SAFETY_HOLD_FREEZE = 0, SAFETY_HOLD_RESHAPE = 1 } safety_hold_pol
 #define SAFETY_FLAG_RESHAPE (1u << 4)    /* task frozen, null-space reshaping allowed */
 #define SAFETY_FLAG_OVERRUN (1u << 5)    /* this tick follows an overrun (hold-last-safe) */
 #define SAFETY_FLAG_SP_ACTIVE (1u << 6)  /* S_p > r_stop sets the stop radius */
-#define SAFETY_FLAG_CAUTION_BAND (1u << 7) /* d < r_caution */
+#define SAFETY_FLAG_CAUTION_BAND (1u << 7) /* d < r_caution (CONTINUOUS: r_caution_eff) */
 
 /* Parameters in SI units (what scenario files and fwcli give). */
 typedef struct {
@@ -352,6 +362,8 @@ typedef struct {
     fw_real gain_track;   /* posture_gain in TRACK [-] */
     fw_real gain_caution; /* posture_gain in CAUTION [-] */
     fw_real gain_hold;    /* posture_gain in HOLD with RESHAPE [-] */
+    safety_ssm_t ssm;     /* speed and separation monitoring (default here STOP_ONLY, the
+                             standalone supervisor; the controller's scenarios: CONTINUOUS) */
 } safety_sup_params_t;
 
 /* The integer configuration the transition function uses. */
@@ -361,6 +373,7 @@ typedef struct {
     bool fault_ack_required;
     safety_hold_policy_t hold_policy;
     fw_real caution_speed_min, gain_track, gain_caution, gain_hold; /* [-] */
+    safety_ssm_t ssm;
 } safety_sup_cfg_t;
 
 typedef struct {
@@ -372,6 +385,8 @@ typedef struct {
     bool overrun;           /* the previous tick overran its budget */
     bool internal_fault;    /* the firmware fault log is non-empty */
     bool ack;               /* operator reset/acknowledge (level; its rising edge counts) */
+    int32_t r_caution_eff_um; /* CONTINUOUS: CAUTION below this separation [um] (the task speed
+                                 is limited there), >= 0; ignored in STOP_ONLY (r_caution) */
 } safety_sup_in_t;
 
 typedef struct {
@@ -398,6 +413,7 @@ typedef struct {
     uint32_t flags;         /* SAFETY_FLAG_* */
     int32_t r_stop_eff_um;  /* stop radius used [um] */
     int32_t r_release_eff_um; /* release radius used [um] */
+    int32_t r_caution_eff_um; /* caution radius used [um] */
 } safety_sup_out_t;
 
 void safety_sup_params_default(safety_sup_params_t *p, fw_real dt);
@@ -499,6 +515,11 @@ typedef struct {
     fw_real dq[PANDA_NUM_JOINTS];   /* measured joint velocities [rad/s] */
     bool target_valid, ik_ok, overrun, ack; /* see safety_sup_in_t */
     bool internal_fault;            /* fw_fault_get().count > 0 (the caller reads the log) */
+    /* CONTINUOUS SSM: per human volume (safety_hcap_t), the separation of that volume below
+     * which the controller limits the task speed [m] (0: never). safety_step hands the
+     * supervisor r_caution_eff = max over volumes of (this - (d_volume - d_min)): the global
+     * separation below which some volume is inside its own caution radius. */
+    fw_real r_caution_vol[SAFETY_NUM_HUMAN_CAPSULES];
 } safety_in_t;
 
 typedef struct {

@@ -43,6 +43,7 @@ void safety_sup_params_default(safety_sup_params_t *p, fw_real dt)
     p->gain_track = FW_R(1.0);
     p->gain_caution = FW_R(1.5);
     p->gain_hold = FW_R(1.5);
+    p->ssm = SAFETY_SSM_STOP_ONLY; /* the supervisor alone has no speed bound to agree with */
 }
 
 /* x [um] already rounded to a whole number: saturate into int32. */
@@ -117,8 +118,9 @@ fw_status_t safety_sup_cfg_check(const safety_sup_cfg_t *cfg)
                        (cfg->r_caution_um <= (INT32_MAX - cfg->h_caution_um));
     const bool ticks = (cfg->t_release_ticks >= 1u) && (cfg->t_caution_ticks >= 1u) &&
                        (cfg->t_rec_ticks >= 1u) && (cfg->t_fault_clear_ticks >= 1u);
-    const bool policy = (cfg->hold_policy == SAFETY_HOLD_FREEZE) ||
-                        (cfg->hold_policy == SAFETY_HOLD_RESHAPE);
+    const bool policy = ((cfg->hold_policy == SAFETY_HOLD_FREEZE) ||
+                         (cfg->hold_policy == SAFETY_HOLD_RESHAPE)) &&
+                        ((cfg->ssm == SAFETY_SSM_CONTINUOUS) || (cfg->ssm == SAFETY_SSM_STOP_ONLY));
     const bool outs = fw_isfinite(cfg->caution_speed_min) &&
                       (cfg->caution_speed_min > FW_R(0.0)) &&
                       (cfg->caution_speed_min <= FW_R(1.0)) && gain_ok(cfg->gain_track) &&
@@ -143,6 +145,7 @@ fw_status_t safety_sup_cfg_make(const safety_sup_params_t *p, safety_sup_cfg_t *
     cfg->gain_track = p->gain_track;
     cfg->gain_caution = p->gain_caution;
     cfg->gain_hold = p->gain_hold;
+    cfg->ssm = p->ssm;
     if (!fw_isfinite(p->dt) || !(p->dt > FW_R(0.0)) || !(p->dt <= FW_R(1.0))) {
         return FW_ERR_ARG;
     }

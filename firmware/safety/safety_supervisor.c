@@ -10,6 +10,8 @@
  *        stop     d <= r_stop_eff           (entered on this very sample: no dwell, DESIGN 12.4)
  *        clear    d >= r_release_eff
  *        caution  d <  r_caution,   caution clear  d > r_caution + h
+ *                 (SSM CONTINUOUS: r_caution_eff from the controller instead of r_caution: the
+ *                 separation below which the task speed is limited, DESIGN 13)
  *   3. the transition of the current mode (switch on the enum, table of per-mode outputs):
  *        any      -> FAULT     fault condition                                    (cause)
  *        INIT     -> HOLD      first clean tick                                   INIT_DONE/STOP
@@ -17,6 +19,8 @@
  *        CAUTION  -> HOLD      stop;  CAUTION -> TRACK  caution clear for T_caution ticks
  *        HOLD     -> RECOVERY  clear for T_release consecutive ticks in HOLD      RELEASE
  *        RECOVERY -> HOLD      stop, or no longer clear (the ramp is aborted)     STOP/RECOVERY_ABORT
+ *                              (SSM CONTINUOUS: stop only; above the stop band the
+ *                              controller's speed bound keeps the motion safe)
  *        RECOVERY -> TRACK|CAUTION  after T_rec ticks of ramp                     RECOVERY_DONE
  *        FAULT    -> HOLD      T_fault_clear consecutive clean ticks (+ an ack rising edge
  *                              on a clean tick when fault_ack_required)           FAULT_CLEARED
@@ -25,7 +29,11 @@
  *      the mode it leaves (hysteresis + dwell: no chatter).
  *   4. outputs: task_enabled from the mode table AND'ed with "no fault and not in the stop
  *      band" (the final gate); speed_scale 1 in TRACK, a smooth distance map in CAUTION, the
- *      septic ramp in RECOVERY, 0 otherwise.
+ *      septic ramp in RECOVERY, 0 otherwise (SSM CONTINUOUS: 1 in CAUTION and the plain ramp in
+ *      RECOVERY; the controller's speed bound k does the slowing).
+ * With SSM CONTINUOUS the supervisor and the controller's bound agree: the controller computes
+ * r_caution_eff from the same S_p and margins as its bound k, so d < r_caution_eff (CAUTION)
+ * exactly where k < 1 (plus a 1 um rounding guard); TRACK always has k = 1.
  * FAULT release: a FAULT is a hold (task disabled, no reshaping: the data cannot be trusted).
  * It clears into HOLD once the inputs have been clean for T_fault_clear (default LAT_THR, as
  * §2.5.3 asks "integrity restored for T_stale"), and if configured only after an operator ack;
@@ -78,13 +86,15 @@ void safety_sup_state_init(safety_sup_state_t *s)
 }
 
 /* The fault condition of this tick (NONE if clean); also advances the overrun counter. */
-static safety_cause_t fault_condition(const safety_sup_in_t *in, safety_sup_state_t *n)
+static safety_cause_t fault_condition(const safety_sup_cfg_t *cfg, const safety_sup_in_t *in,
+                                      safety_sup_state_t *n)
 {
     n->overrun_run = in->overrun ? sat_inc(n->overrun_run) : 0u;
     const uint32_t dc = (uint32_t)in->data_cause;
     if ((dc >= (uint32_t)SAFETY_CAUSE_COUNT) ||
         ((in->data_cause != SAFETY_CAUSE_NONE) && !safety_cause_is_fault(in->data_cause)) ||
-        (in->r_stop_eff_um < 0)) {
+        (in->r_stop_eff_um < 0) ||
+        ((cfg->ssm == SAFETY_SSM_CONTINUOUS) && (in->r_caution_eff_um < 0))) {
         return SAFETY_CAUSE_INPUT_RANGE;
     }
     if (in->data_cause != SAFETY_CAUSE_NONE) {
@@ -109,6 +119,7 @@ typedef struct {
     int64_t d;          /* [um] */
     int64_t r_stop;     /* effective stop radius [um] */
     int64_t r_release;  /* effective release radius [um] */
+    int64_t r_caution;  /* caution radius in force [um] */
     bool stop, clear, caution, caution_clear;
 } bands_t;
 
@@ -122,8 +133,10 @@ static bands_t bands_of(const safety_sup_cfg_t *cfg, const safety_sup_in_t *in)
     b.r_release = (rel > (int64_t)cfg->r_release_um) ? rel : (int64_t)cfg->r_release_um;
     b.stop = (b.d <= b.r_stop); /* safety: at or below the stop radius, on this sample */
     b.clear = (b.d >= b.r_release);
-    b.caution = (b.d < (int64_t)cfg->r_caution_um);
-    b.caution_clear = (b.d > ((int64_t)cfg->r_caution_um + (int64_t)cfg->h_caution_um));
+    b.r_caution = (cfg->ssm == SAFETY_SSM_CONTINUOUS) ? (int64_t)in->r_caution_eff_um
+                                                      : (int64_t)cfg->r_caution_um;
+    b.caution = (b.d < b.r_caution);
+    b.caution_clear = (b.d > (b.r_caution + (int64_t)cfg->h_caution_um));
     return b;
 }
 
@@ -169,7 +182,7 @@ static safety_mode_t transition(const safety_sup_cfg_t *cfg, const safety_sup_st
         if (b->stop) {
             to = SAFETY_MODE_HOLD;
             *why = SAFETY_CAUSE_STOP;
-        } else if (!b->clear) {
+        } else if (!b->clear && (cfg->ssm == SAFETY_SSM_STOP_ONLY)) {
             to = SAFETY_MODE_HOLD; /* §2.5.6: conditions failed during the ramp */
             *why = SAFETY_CAUSE_RECOVERY_ABORT;
         } else if (sat_inc(s->ticks_in_mode) >= cfg->t_rec_ticks) {
@@ -237,11 +250,12 @@ static void outputs(const safety_sup_cfg_t *cfg, const safety_sup_state_t *n, sa
     out->cause = (n->mode != from) ? why : SAFETY_CAUSE_NONE;
     /* safety: the final gate - never task motion on a fault or inside the stop band */
     out->task_enabled = row->task && (fault == SAFETY_CAUSE_NONE) && !b->stop;
+    const bool ssm = (cfg->ssm == SAFETY_SSM_CONTINUOUS); /* the controller's bound slows */
     fw_real speed = FW_R(0.0);
     switch (row->speed) {
     case SPEED_ONE: speed = FW_R(1.0); break;
-    case SPEED_CAUTION: speed = caution_speed(cfg, b); break;
-    case SPEED_RAMP: speed = ramp * caution_speed(cfg, b); break;
+    case SPEED_CAUTION: speed = ssm ? FW_R(1.0) : caution_speed(cfg, b); break;
+    case SPEED_RAMP: speed = ssm ? ramp : (ramp * caution_speed(cfg, b)); break;
     case SPEED_ZERO:
     default: speed = FW_R(0.0); break;
     }
@@ -269,6 +283,7 @@ static void outputs(const safety_sup_cfg_t *cfg, const safety_sup_state_t *n, sa
     out->flags = fl;
     out->r_stop_eff_um = clamp_i32(b->r_stop);
     out->r_release_eff_um = clamp_i32(b->r_release);
+    out->r_caution_eff_um = clamp_i32(b->r_caution);
 }
 
 static void safe_outputs(safety_mode_t from, safety_cause_t why, safety_sup_out_t *out)
@@ -282,6 +297,7 @@ static void safe_outputs(safety_mode_t from, safety_cause_t why, safety_sup_out_
     out->flags = SAFETY_FLAG_FAULT | SAFETY_FLAG_FREEZE | SAFETY_FLAG_TRANSITION;
     out->r_stop_eff_um = INT32_MAX;
     out->r_release_eff_um = INT32_MAX;
+    out->r_caution_eff_um = INT32_MAX;
 }
 
 fw_status_t safety_sup_step(const safety_sup_cfg_t *cfg, const safety_sup_state_t *s,
@@ -305,7 +321,7 @@ fw_status_t safety_sup_step(const safety_sup_cfg_t *cfg, const safety_sup_state_
         safe_outputs(mode_ok ? from : SAFETY_MODE_FAULT, why, out);
         return cfg_ok ? FW_ERR_STATE : FW_ERR_ARG;
     }
-    const safety_cause_t fault = fault_condition(in, &n);
+    const safety_cause_t fault = fault_condition(cfg, in, &n);
     const bands_t b = bands_of(cfg, in);
     const bool clean = (fault == SAFETY_CAUSE_NONE);
     n.clean_run = clean ? sat_inc(s->clean_run) : 0u;

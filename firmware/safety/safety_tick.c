@@ -162,6 +162,19 @@ static void dist_unknown(safety_dist_out_t *d)
     d->pairs = 0u;
 }
 
+/* The global separation below which some human volume is inside its own caution radius
+ * (SSM CONTINUOUS, safety_in_t.r_caution_vol): max_v (r_v - (d_v - d_min)), >= 0. */
+static fw_real caution_radius(const safety_in_t *in, const safety_dist_out_t *d)
+{
+    fw_real r = FW_R(0.0);
+    for (uint32_t v = 0u; v < SAFETY_NUM_HUMAN_CAPSULES; v++) {
+        if ((in->r_caution_vol[v] > FW_R(0.0)) && (d->d_capsule[v] < SAFETY_D_FAR)) {
+            r = fw_max(r, in->r_caution_vol[v] - (d->d_capsule[v] - d->min.d));
+        }
+    }
+    return fw_isfinite(r) ? r : SAFETY_D_FAR;
+}
+
 fw_status_t safety_step(safety_t *s, const safety_cfg_t *cfg, const safety_in_t *in,
                         safety_out_t *out)
 {
@@ -192,6 +205,8 @@ fw_status_t safety_step(safety_t *s, const safety_cfg_t *cfg, const safety_in_t 
     safety_sup_in_t sup_in;
     (void)safety_dist_to_um(out->d_cond, &sup_in.d_min_um);   /* rounds down */
     (void)safety_radius_to_um(out->sp.r_eff, &sup_in.r_stop_eff_um); /* rounds up */
+    /* SSM CONTINUOUS: rounds up; non-finite: INT32_MAX, everything is caution */
+    (void)safety_radius_to_um(geom_ok ? caution_radius(in, &out->dist) : FW_R(0.0), &sup_in.r_caution_eff_um);
     sup_in.data_cause = cause;
     sup_in.target_valid = in->target_valid;
     sup_in.ik_ok = in->ik_ok;

@@ -165,7 +165,7 @@ int main(int argc, char **argv)
         (void)fw_ctrl_tick(&ctrl, &sc.ctrl, &in, &out);
         (void)sim_plant_step(&plant, &pcfg, out.q_cmd, out.dq_cmd);
         sim_metrics_add(&m, &sc.ctrl, &out.tel);
-        fwsim_csv_row(csv, &hash, &out.tel);
+        fwsim_csv_row(csv, &hash, &out.tel, 100.0);
     }
     if (csv != NULL) {
         fclose(csv);

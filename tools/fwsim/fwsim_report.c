@@ -12,7 +12,8 @@ void fwsim_csv_header(FILE *f, sha256_t *hash)
     char line[1024];
     int n = snprintf(line, sizeof line,
                      "tick,t,mode,cause,task_enabled,speed_scale,d_min_m,d_cond_m,r_stop_eff_m,S_p_m,"
-                     "s,sdot,d_goal_m,tcp_x,tcp_y,tcp_z");
+                     "s,sdot,d_goal_m,tcp_x,tcp_y,tcp_z,k_ssm,v_allow_mps,ssm_bind,v_ssm_nom_mps,"
+                     "r_caution_eff_m,d_true_m");
     for (int i = 1; i <= 7; i++) {
         n += snprintf(line + n, sizeof line - (size_t)n, ",q%d", i);
     }
@@ -27,7 +28,15 @@ void fwsim_csv_header(FILE *f, sha256_t *hash)
     }
 }
 
-void fwsim_csv_row(FILE *f, sha256_t *hash, const fw_ctrl_telemetry_t *t)
+static const char *const BIND_NAMES[FW_CTRL_SSM_BIND_COUNT] = {"none",     "human",   "reaction", "stopping",
+                                                                "margins", "r_stop", "no_motion"};
+
+const char *fwsim_bind_name(uint8_t bind)
+{
+    return (bind < FW_CTRL_SSM_BIND_COUNT) ? BIND_NAMES[bind] : "?";
+}
+
+void fwsim_csv_row(FILE *f, sha256_t *hash, const fw_ctrl_telemetry_t *t, double d_true)
 {
     char line[2048];
     int n = snprintf(line, sizeof line, "%u,%.17g,%s,%s,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
@@ -36,6 +45,9 @@ void fwsim_csv_row(FILE *f, sha256_t *hash, const fw_ctrl_telemetry_t *t)
                      (double)t->d_min_raw, (double)t->d_cond, (double)t->r_stop_eff, (double)t->S_p, (double)t->s,
                      (double)t->sdot, (double)t->d_goal, (double)t->p_W_tcp.v[0], (double)t->p_W_tcp.v[1],
                      (double)t->p_W_tcp.v[2]);
+    n += snprintf(line + n, sizeof line - (size_t)n, ",%.17g,%.17g,%s,%.17g,%.17g,%.17g", (double)t->k_ssm,
+                  (double)t->v_allow, fwsim_bind_name(t->ssm_bind), (double)t->v_ssm_nom, (double)t->r_caution_eff,
+                  d_true);
     for (int i = 0; i < 7; i++) {
         n += snprintf(line + n, sizeof line - (size_t)n, ",%.17g", (double)t->q_ref[i]);
     }

@@ -12,6 +12,8 @@ _Static_assert(sizeof(ik_task_t) == sizeof(int32_t), "enums are stored as int32"
 _Static_assert(sizeof(ik_damping_t) == sizeof(int32_t), "enums are stored as int32");
 _Static_assert(sizeof(safety_hold_policy_t) == sizeof(int32_t), "enums are stored as int32");
 _Static_assert(sizeof(safety_rep_law_t) == sizeof(int32_t), "enums are stored as int32");
+_Static_assert(sizeof(safety_ssm_t) == sizeof(int32_t), "enums are stored as int32");
+_Static_assert((SAFETY_SSM_CONTINUOUS == 0) && (SAFETY_SSM_STOP_ONLY == 1), "SSMS[] is in enum order");
 
 static const char *const TASKS[] = {"vfield", "lspb", "fixed_tcp", NULL};
 static const char *const IK_TASKS[] = {"full", "translation", "orientation", NULL};
@@ -19,6 +21,7 @@ static const char *const DAMPINGS[] = {"const", "kappa", "sigma_min", "s2", NULL
 static const char *const HOLDS[] = {"freeze", "reshape", NULL};
 static const char *const LAWS[] = {"logistic", "reciprocal", NULL};
 static const char *const HUMANS[] = {"none", "trace", "synthetic", NULL};
+static const char *const SSMS[] = {"continuous", "stop_only", NULL};
 
 #define OFF(field) offsetof(fw_scenario_t, field)
 #define REAL(sec, key, field, lo, hi) {sec, key, CFG_REAL, OFF(field), 1u, lo, hi, NULL}
@@ -97,6 +100,8 @@ static const cfg_key_t KEYS[] = {
     BOOL("safety", "fault_ack_required", ctrl.safety.sup.fault_ack_required),
     ENUM("safety", "hold_policy", ctrl.safety.sup.hold_policy, HOLDS),
     BOOL("safety", "sp_enabled", ctrl.safety.sp_enabled),
+    /* continuous (default): the speed follows the separation (DESIGN 13); stop_only: stop-and-go */
+    ENUM("safety", "ssm", ctrl.safety.sup.ssm, SSMS),
     REAL("safety", "v_human_mps", ctrl.safety.sp.v_h, 0.0, 5.0),
     REAL("safety", "t_reaction_s", ctrl.safety.sp.T_r, 0.0, 2.0),
     REAL("safety", "t_stop_latency_s", ctrl.safety.sp.T_s0, 0.0, 2.0),
