@@ -79,6 +79,7 @@ typedef enum {
     FW_CTRL_SSM_BIND_NO_MOTION = 6, /* v_allow = 0: separation at or below max(r_stop, S_p(0)) + margin */
     FW_CTRL_SSM_BIND_COUNT
 } fw_ctrl_ssm_bind_t;
+/* (the wire type hrc.lcmt_fw_telemetry carries the same values as SSM_BIND_*: fwh_core.c) */
 
 /* SSM values of this tick, from before the safety step to the bound after it (ctrl_ssm.c). */
 typedef struct {

@@ -69,6 +69,22 @@ void sim_human_pose_W(const sim_human_cfg_t *cfg, fw_real t, fw_vec3_t p_W[SAFET
 bool sim_human_frame(const sim_human_cfg_t *cfg, fw_real t, fw_real dt, uint32_t *last_seq,
                      safety_skeleton_t *frame);
 
+/* ------------------------------------------------------- ground-truth clearance */
+/* The person's physical radii [m] (hostsim's mannequin, data/cell.json mannequin_radii). */
+typedef struct {
+    fw_real upper_arm; /* RS-RE, LS-LE capsules [m] */
+    fw_real forearm;   /* RE-RW, LE-LW capsules [m] */
+    fw_real torso;     /* ABD-SPINE capsule [m] */
+    fw_real head;      /* sphere at HEAD [m] */
+} sim_body_radii_t;
+
+void sim_truth_radii_default(sim_body_radii_t *r);
+/* True clearance [m] (signed, < 0 in contact): the person's body from the true joint
+ * positions p_W [m, W] against the robot's envelope (kin/panda_geometry) at q [rad], base at
+ * T_W_B (sim_truth.c). FW_ERR_NANINF for non-finite input (*d = SAFETY_D_FAR). */
+fw_status_t sim_truth_clearance(const sim_body_radii_t *r, const fw_tf_t *T_W_B, const fw_real q[PANDA_NUM_JOINTS],
+                                const fw_vec3_t p_W[SAFETY_NUM_SKEL_JOINTS], fw_real *d);
+
 /* ------------------------------------------------------------- one closed-loop tick */
 /* The controller's input of tick `tick`: the plant's q and dq as a fresh measurement at
  * controller time tick * dt, the person's frame if one is due (person NULL: nobody in the

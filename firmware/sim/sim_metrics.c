@@ -49,6 +49,66 @@ void sim_metrics_init(sim_metrics_t *m, fw_real dt)
     m->d_min = SAFETY_D_FAR;
     m->d_cond_min = SAFETY_D_FAR;
     m->sigma_min_min = FW_REAL_MAX;
+    m->d_true_min = SAFETY_D_FAR;
+}
+
+static sim_approach_t *open_approach(sim_metrics_t *m)
+{
+    if (!m->in_approach || (m->n_approaches == 0u) || (m->n_approaches > SIM_MAX_APPROACHES)) {
+        return (sim_approach_t *)0;
+    }
+    return &m->approaches[m->n_approaches - 1u];
+}
+
+/* Approaches: in below r_caution, out above r_caution + h_caution (the supervisor's hysteresis),
+ * with the stops, hold, stop-band and reduced-speed ticks that fall inside. */
+static void add_approach(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ctrl_telemetry_t *t, bool stop,
+                         bool reduced)
+{
+    const fw_real r_in = cfg->safety.sup.r_caution;
+    const fw_real r_out = r_in + cfg->safety.sup.h_caution;
+    if (!m->in_approach && (t->d_cond < r_in)) {
+        m->in_approach = true;
+        if (m->n_approaches < SIM_MAX_APPROACHES) {
+            sim_approach_t *a = &m->approaches[m->n_approaches];
+            const sim_approach_t zero = {0};
+            *a = zero;
+            a->t_start = t->t;
+            a->t_end = FW_R(-1.0);
+            a->d_cond_min = SAFETY_D_FAR;
+            a->d_true_min = SAFETY_D_FAR;
+        }
+        m->n_approaches++;
+    } else if (m->in_approach && (t->d_cond > r_out)) {
+        sim_approach_t *a = open_approach(m);
+        if (a != (sim_approach_t *)0) {
+            a->t_end = t->t;
+        }
+        m->in_approach = false;
+    } else {
+        /* no change */
+    }
+    sim_approach_t *a = open_approach(m);
+    if (a != (sim_approach_t *)0) {
+        a->n_stops += stop ? 1u : 0u;
+        a->ticks_hold += (t->mode == (uint8_t)SAFETY_MODE_HOLD) ? 1u : 0u;
+        a->ticks_stop_band += ((t->sup_flags & SAFETY_FLAG_STOP_BAND) != 0u) ? 1u : 0u;
+        a->ticks_below_release += (t->d_cond < t->r_release_eff) ? 1u : 0u;
+        a->ticks_reduced += reduced ? 1u : 0u;
+        a->d_cond_min = fw_min(a->d_cond_min, t->d_cond);
+    }
+}
+
+void sim_metrics_add_truth(sim_metrics_t *m, fw_real d_true)
+{
+    if (!fw_isfinite(d_true)) {
+        return;
+    }
+    m->d_true_min = fw_min(m->d_true_min, d_true);
+    sim_approach_t *a = open_approach(m);
+    if (a != (sim_approach_t *)0) {
+        a->d_true_min = fw_min(a->d_true_min, d_true);
+    }
 }
 
 static void add_transition(sim_metrics_t *m, const fw_ctrl_telemetry_t *t)
@@ -91,6 +151,13 @@ void sim_metrics_add(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ctrl_t
     }
     m->ticks++;
     add_transition(m, t);
+    /* a stop: an entry into HOLD other than the start-up hold */
+    const bool stop = (t->mode != t->mode_from) && (t->mode == (uint8_t)SAFETY_MODE_HOLD) &&
+                      (t->mode_from != (uint8_t)SAFETY_MODE_INIT);
+    const bool reduced = t->task_enabled && ((t->k_ssm < FW_R(1.0)) || (t->speed_scale < FW_R(1.0)));
+    m->n_stops += stop ? 1u : 0u;
+    m->ticks_reduced += reduced ? 1u : 0u;
+    add_approach(m, cfg, t, stop, reduced);
     if (t->completed && !m->completed) {
         m->completed = true;
         m->t_complete = t->t;

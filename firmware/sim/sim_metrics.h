@@ -16,6 +16,7 @@ extern "C" {
 #endif
 
 #define SIM_MAX_TRANSITIONS 64u
+#define SIM_MAX_APPROACHES 16u
 #define SIM_HIST_BINS 200u /* log10 bins from 1e-20 to 1e0, 10 per decade */
 
 typedef struct {
@@ -29,6 +30,20 @@ typedef struct {
     uint32_t counts[SIM_HIST_BINS + 2u]; /* [0]: <= 1e-20 (and 0), [last]: >= 1 */
     uint32_t n;
 } sim_hist_t;
+
+/* One approach (issue 19): from the tick the conditioned distance falls below r_caution to the
+ * tick it rises above r_caution + h_caution (the supervisor's caution hysteresis). */
+typedef struct {
+    fw_real t_start;          /* first tick inside r_caution [s] */
+    fw_real t_end;            /* first tick beyond r_caution + h_caution [s] (-1: open at the end) */
+    uint32_t n_stops;         /* HOLD entries during the approach (stops) */
+    uint32_t ticks_hold;      /* ticks in HOLD [ticks] */
+    uint32_t ticks_stop_band; /* ticks with d_cond <= the effective stop radius [ticks] */
+    uint32_t ticks_below_release; /* ticks with d_cond below the effective release radius [ticks] */
+    uint32_t ticks_reduced;   /* ticks at reduced speed (see sim_metrics_t) [ticks] */
+    fw_real d_cond_min;       /* minimum conditioned distance [m] */
+    fw_real d_true_min;       /* minimum true clearance [m] (SAFETY_D_FAR: not measured) */
+} sim_approach_t;
 
 typedef struct {
     fw_real dt;                      /* [s] */
@@ -67,10 +82,20 @@ typedef struct {
     uint32_t n_transitions;
     sim_transition_t transitions[SIM_MAX_TRANSITIONS]; /* the first SIM_MAX_TRANSITIONS */
     uint32_t monitors_seen;          /* OR of every tick's monitor flags */
+    uint32_t n_stops;                /* HOLD entries after the start-up hold (INIT -> HOLD) */
+    uint32_t ticks_reduced;          /* ticks with the task enabled and a speed limit in force:
+                                        SSM k < 1 or supervisor speed_scale < 1 [ticks] */
+    fw_real d_true_min;              /* minimum true clearance [m] (sim_metrics_add_truth;
+                                        SAFETY_D_FAR: not measured) */
+    bool in_approach;                /* an approach is open */
+    uint32_t n_approaches;           /* approaches started */
+    sim_approach_t approaches[SIM_MAX_APPROACHES]; /* the first SIM_MAX_APPROACHES */
 } sim_metrics_t;
 
 void sim_metrics_init(sim_metrics_t *m, fw_real dt);
 void sim_metrics_add(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ctrl_telemetry_t *t);
+/* The true clearance [m] of the tick just added (fwsim: sim_truth_clearance). */
+void sim_metrics_add_truth(sim_metrics_t *m, fw_real d_true);
 /* pct in [0, 100] of a histogram (the upper edge of the bin holding it). */
 fw_real sim_hist_percentile(const sim_hist_t *h, fw_real pct);
 

@@ -3,7 +3,7 @@
  * For what-if runs and parameter sweeps (issue 6).
  *
  *   fwsim --scenario FILE [--trace FILE] [--period 0.001] [--duration S] [--summary-json OUT]
- *         [--telemetry-csv OUT] [--ablate posture-only] [--quiet]
+ *         [--telemetry-csv OUT] [--ablate posture-only] [--ssm continuous|stop_only] [--quiet]
  *
  * The same controller objects as the target (build/host/libfw.a), a virtual cycle counter
  * (tools/fwsim/hal_virtual.c) so the run is bit-reproducible, the person from the scenario's
@@ -29,12 +29,14 @@ typedef struct {
     double duration;
     int ablate_posture_only;
     int quiet;
+    int ssm; /* -1: the scenario's; else safety_ssm_t */
 } options_t;
 
 static void usage(FILE *f)
 {
     fprintf(f, "usage: fwsim --scenario FILE [--trace FILE] [--period S] [--duration S]\n"
-               "             [--summary-json OUT|-] [--telemetry-csv OUT] [--ablate posture-only] [--quiet]\n"
+               "             [--summary-json OUT|-] [--telemetry-csv OUT] [--ablate posture-only]\n"
+               "             [--ssm continuous|stop_only] [--quiet]\n"
                "Runs the firmware closed loop on the kinematic plant (deterministic, no bus) and\n"
                "writes the per-tick telemetry CSV and the run summary JSON.\n");
 }
@@ -42,6 +44,7 @@ static void usage(FILE *f)
 static int parse_args(int argc, char **argv, options_t *o)
 {
     memset(o, 0, sizeof *o);
+    o->ssm = -1;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -74,6 +77,16 @@ static int parse_args(int argc, char **argv, options_t *o)
             }
             *(strcmp(a, "--period") == 0 ? &o->period : &o->duration) = x;
             i++;
+        } else if (strcmp(a, "--ssm") == 0) {
+            if (strcmp(v, "continuous") == 0) {
+                o->ssm = (int)SAFETY_SSM_CONTINUOUS;
+            } else if (strcmp(v, "stop_only") == 0) {
+                o->ssm = (int)SAFETY_SSM_STOP_ONLY;
+            } else {
+                fprintf(stderr, "fwsim: --ssm is continuous or stop_only, not \"%s\"\n", v);
+                return -1;
+            }
+            i++;
         } else if (strcmp(a, "--ablate") == 0) {
             if (strcmp(v, "posture-only") != 0) {
                 fprintf(stderr, "fwsim: --ablate knows only \"posture-only\", not \"%s\"\n", v);
@@ -93,6 +106,40 @@ static int parse_args(int argc, char **argv, options_t *o)
     return 0;
 }
 
+/* The person's true joint positions at time t [s] (fwsim's ground truth, sim_truth.c): the
+ * synthetic person's exact pose, or the trace linearly interpolated between the two valid
+ * frames around t (the firmware only gets the frames, at their times). false: none at t. */
+static bool true_pose(const fw_scenario_t *sc, const trace_t *tr, double t, fw_vec3_t p_W[SAFETY_NUM_SKEL_JOINTS])
+{
+    if (sc->human == SCENARIO_HUMAN_SYNTHETIC) {
+        sim_human_pose_W(&sc->synthetic, (fw_real)t, p_W);
+        return true;
+    }
+    if (sc->human != SCENARIO_HUMAN_TRACE || tr->n == 0) {
+        return false;
+    }
+    const double tl = t - (double)sc->trace_phase_s;
+    size_t i = 0;
+    while (i + 1 < tr->n && tr->frames[i + 1].t <= tl) {
+        i++;
+    }
+    const trace_frame_t *a = &tr->frames[i];
+    if (tl < a->t || !a->valid) {
+        return false; /* before the trace, or in a gap of the tracker: not measured */
+    }
+    const trace_frame_t *b = (i + 1 < tr->n && tr->frames[i + 1].valid) ? &tr->frames[i + 1] : a;
+    const double x = (b->t > a->t) ? (tl - a->t) / (b->t - a->t) : 0.0;
+    if (i + 1 >= tr->n && tl > a->t + 0.1) {
+        return false; /* the trace has ended */
+    }
+    for (int j = 0; j < (int)SAFETY_NUM_SKEL_JOINTS; j++) {
+        p_W[j] = fw_v3((fw_real)(a->p_W[j][0] + x * (b->p_W[j][0] - a->p_W[j][0])),
+                       (fw_real)(a->p_W[j][1] + x * (b->p_W[j][1] - a->p_W[j][1])),
+                       (fw_real)(a->p_W[j][2] + x * (b->p_W[j][2] - a->p_W[j][2])));
+    }
+    return true;
+}
+
 int main(int argc, char **argv)
 {
     options_t o;
@@ -105,6 +152,9 @@ int main(int argc, char **argv)
     if (fw_scenario_load(o.scenario, (fw_real)o.period, &sc, err) != 0) {
         fprintf(stderr, "fwsim: %s\n", err);
         return 2;
+    }
+    if (o.ssm >= 0) {
+        sc.ctrl.safety.sup.ssm = (safety_ssm_t)o.ssm; /* replaces the scenario's safety.ssm */
     }
     if (o.ablate_posture_only) {
         sc.ctrl.repulsion_enabled = false; /* posture only: no repulsion in the null space */
@@ -142,6 +192,8 @@ int main(int argc, char **argv)
     const double duration = (o.duration > 0.0) ? o.duration : (double)sc.duration_s;
     const uint32_t n_ticks = (uint32_t)(duration / (double)sc.ctrl.dt + 0.5);
     uint32_t synth_seq = UINT32_MAX;
+    sim_body_radii_t radii;
+    sim_truth_radii_default(&radii);
     size_t next_frame = 0;
     for (uint32_t k = 0; k < n_ticks; k++) {
         const double t = (double)k * (double)sc.ctrl.dt;
@@ -161,11 +213,19 @@ int main(int argc, char **argv)
                 next_frame = due;
             }
         }
+        /* ground truth of this instant: the robot where the firmware measured it */
+        fw_vec3_t p_true[SAFETY_NUM_SKEL_JOINTS];
+        fw_real d_true = SAFETY_D_FAR;
+        if (true_pose(&sc, &tr, t, p_true) &&
+            sim_truth_clearance(&radii, &sc.ctrl.T_W_B, plant.q, p_true, &d_true) != FW_OK) {
+            d_true = SAFETY_D_FAR;
+        }
         fw_ctrl_out_t out;
         (void)fw_ctrl_tick(&ctrl, &sc.ctrl, &in, &out);
         (void)sim_plant_step(&plant, &pcfg, out.q_cmd, out.dq_cmd);
         sim_metrics_add(&m, &sc.ctrl, &out.tel);
-        fwsim_csv_row(csv, &hash, &out.tel, 100.0);
+        sim_metrics_add_truth(&m, d_true);
+        fwsim_csv_row(csv, &hash, &out.tel, (double)d_true);
     }
     if (csv != NULL) {
         fclose(csv);
@@ -177,9 +237,12 @@ int main(int argc, char **argv)
         return 2;
     }
     if (!o.quiet) {
-        fprintf(stderr, "fwsim: %s %s: completed=%s t=%.3f s holds=%u faults=%u d_min=%.3f m ticks=%u sha256=%.16s\n",
-                sc.name, o.ablate_posture_only ? "(posture-only)" : "", m.completed ? "yes" : "no",
-                (double)m.t_complete, m.n_holds, m.n_faults, (double)m.d_min, m.ticks, hex);
+        fprintf(stderr, "fwsim: %s %s: ssm=%s completed=%s t=%.3f s holds=%u stops=%u approaches=%u faults=%u "
+                "d_min=%.3f m d_true=%.3f m ticks=%u sha256=%.16s\n",
+                sc.name, o.ablate_posture_only ? "(posture-only)" : "",
+                (sc.ctrl.safety.sup.ssm == SAFETY_SSM_CONTINUOUS) ? "continuous" : "stop_only",
+                m.completed ? "yes" : "no", (double)m.t_complete, m.n_holds, m.n_stops, m.n_approaches, m.n_faults,
+                (double)m.d_min, (double)m.d_true_min, m.ticks, hex);
     }
     trace_free(&tr);
     return 0;

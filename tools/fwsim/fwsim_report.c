@@ -85,6 +85,36 @@ int fwsim_write_summary(const char *path, const char *scenario_path, const fw_ct
     cJSON_AddItemToObject(o, "t_first_release_s", (m->t_first_release >= 0) ? cJSON_CreateNumber((double)m->t_first_release) : cJSON_CreateNull());
     cJSON_AddNumberToObject(o, "time_in_hold_s", m->ticks_hold * (double)m->dt);
     cJSON_AddNumberToObject(o, "time_in_stop_band_s", m->ticks_stop_band * (double)m->dt);
+    /* issue 19: continuous SSM */
+    cJSON_AddStringToObject(o, "ssm", (cfg->safety.sup.ssm == SAFETY_SSM_CONTINUOUS) ? "continuous" : "stop_only");
+    cJSON_AddNumberToObject(o, "n_stops", m->n_stops);
+    cJSON_AddNumberToObject(o, "time_reduced_speed_s", m->ticks_reduced * (double)m->dt);
+    cJSON_AddItemToObject(o, "d_true_min_m",
+                          (m->d_true_min < SAFETY_D_FAR) ? cJSON_CreateNumber((double)m->d_true_min) : cJSON_CreateNull());
+    cJSON_AddStringToObject(o, "d_true_model",
+                            "person: trace joints interpolated at the tick time (synthetic: exact pose), hostsim "
+                            "mannequin radii (data/cell.json); robot: kin/panda_geometry envelope at the plant q");
+    cJSON_AddNumberToObject(o, "n_approaches", m->n_approaches);
+    cJSON *aps = cJSON_AddArrayToObject(o, "approaches");
+    cJSON *spa = cJSON_AddArrayToObject(o, "stops_per_approach");
+    const uint32_t n_ap = (m->n_approaches < SIM_MAX_APPROACHES) ? m->n_approaches : SIM_MAX_APPROACHES;
+    for (uint32_t i = 0; i < n_ap; i++) {
+        const sim_approach_t *a = &m->approaches[i];
+        cJSON *ap = cJSON_CreateObject();
+        cJSON_AddNumberToObject(ap, "t_start_s", (double)a->t_start);
+        cJSON_AddItemToObject(ap, "t_end_s", (a->t_end >= 0) ? cJSON_CreateNumber((double)a->t_end) : cJSON_CreateNull());
+        cJSON_AddNumberToObject(ap, "stops", a->n_stops);
+        cJSON_AddBoolToObject(ap, "entered_stop_band", a->ticks_stop_band > 0u);
+        cJSON_AddNumberToObject(ap, "time_in_hold_s", a->ticks_hold * (double)m->dt);
+        cJSON_AddNumberToObject(ap, "time_in_stop_band_s", a->ticks_stop_band * (double)m->dt);
+        cJSON_AddNumberToObject(ap, "time_below_release_s", a->ticks_below_release * (double)m->dt);
+        cJSON_AddNumberToObject(ap, "time_reduced_speed_s", a->ticks_reduced * (double)m->dt);
+        cJSON_AddNumberToObject(ap, "d_cond_min_m", (double)a->d_cond_min);
+        cJSON_AddItemToObject(ap, "d_true_min_m",
+                              (a->d_true_min < SAFETY_D_FAR) ? cJSON_CreateNumber((double)a->d_true_min) : cJSON_CreateNull());
+        cJSON_AddItemToArray(aps, ap);
+        cJSON_AddItemToArray(spa, cJSON_CreateNumber(a->n_stops));
+    }
     cJSON *tr = cJSON_AddArrayToObject(o, "transitions");
     const uint32_t n_tr = (m->n_transitions < SIM_MAX_TRANSITIONS) ? m->n_transitions : SIM_MAX_TRANSITIONS;
     for (uint32_t i = 0; i < n_tr; i++) {

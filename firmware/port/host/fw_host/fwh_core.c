@@ -186,6 +186,14 @@ static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_re
     m.witness_robot_group = person ? (int8_t)t->w_link : -1;
     m.witness_human_capsule = person ? (int8_t)t->w_capsule : -1;
     m.v_r = (double)t->v_r;
+    m.ssm_k = (double)t->k_ssm;
+    m.v_allow = (double)t->v_allow;
+    m.v_ssm_nom = (double)t->v_ssm_nom;
+    m.r_caution_eff = (double)t->r_caution_eff;
+    m.ssm_bind = (int8_t)t->ssm_bind;
+    _Static_assert((HRC_LCMT_FW_TELEMETRY_SSM_BIND_NONE == FW_CTRL_SSM_BIND_NONE) &&
+                       (HRC_LCMT_FW_TELEMETRY_SSM_BIND_NO_MOTION == FW_CTRL_SSM_BIND_NO_MOTION),
+                   "wire SSM_BIND_* = fw_ctrl_ssm_bind_t");
     const bool lspb = (h->sc.ctrl.task == FW_CTRL_TASK_LSPB);
     m.s = lspb ? (double)t->s : NAN;
     m.sdot = lspb ? (double)t->sdot : NAN;
