@@ -25,6 +25,14 @@ fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_
 /* Largest speed [m/s] whose protective separation distance fits the separation d [m] less
  * margin [m], S_p(v) <= d - margin (ctrl_ssm.c); FW_REAL_MAX without S_p or without a person. */
 fw_real ctrl_ssm_speed_limit(const fw_ctrl_cfg_t *cfg, fw_real d, fw_real margin);
+/* CONTINUOUS bound (ctrl_ssm.c (1)-(2)): the largest speed toward the person [m/s] with
+ * max(S_p(v), r_stop + v T_r + S_s(v)) <= d - margin at separation d [m], margin
+ * r_release - r_stop; FW_REAL_MAX without a person (d >= SAFETY_D_FAR), 0 for a non-finite d.
+ * *bind: fw_ctrl_ssm_bind_t of the term that binds. */
+fw_real ctrl_ssm_speed_bound(const fw_ctrl_cfg_t *cfg, fw_real d, uint8_t *bind);
+/* Its inverse: the separation [m] at which the bound reaches v [m/s] (+1 um rounding guard);
+ * 0 for v <= 0 (never limited). */
+fw_real ctrl_ssm_caution_radius(const fw_ctrl_cfg_t *cfg, fw_real v);
 /* Before the safety step (CONTINUOUS): the task's speed toward each of the person's volumes
  * at k = 1, from the reference frames f (NULL: none this tick) and the volumes of the last good
  * frame, and from it each volume's caution radius for the safety step [m] (STOP_ONLY, and the

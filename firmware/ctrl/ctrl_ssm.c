@@ -41,11 +41,11 @@
 fw_real ctrl_ssm_speed_limit(const fw_ctrl_cfg_t *cfg, fw_real d, fw_real margin)
 {
     const safety_sp_cfg_t *sp = &cfg->safety.sp;
+    if (d != d) { /* NaN */
+        return FW_R(0.0); /* an unknown separation allows no motion */
+    }
     if (!cfg->safety.sp_enabled || !(d < SAFETY_D_FAR)) {
         return FW_REAL_MAX; /* no S_p, or nobody in the cell */
-    }
-    if (!fw_isfinite(d)) {
-        return FW_R(0.0);
     }
     const fw_real A = FW_R(1.0) / (FW_R(2.0) * sp->a_stop);
     const fw_real B = sp->v_h / sp->a_stop + sp->T_r;
@@ -86,15 +86,15 @@ static uint8_t sp_term(const safety_sp_cfg_t *sp, fw_real v)
 }
 
 /* v_allow of (1) and (2) at separation d, and the bound that binds. */
-static fw_real continuous_bound(const fw_ctrl_cfg_t *cfg, fw_real d, uint8_t *bind)
+fw_real ctrl_ssm_speed_bound(const fw_ctrl_cfg_t *cfg, fw_real d, uint8_t *bind)
 {
     *bind = FW_CTRL_SSM_BIND_NONE;
+    if (d != d) { /* NaN */
+        *bind = FW_CTRL_SSM_BIND_NO_MOTION;
+        return FW_R(0.0); /* an unknown separation allows no motion */
+    }
     if (!(d < SAFETY_D_FAR)) {
         return FW_REAL_MAX; /* nobody in the cell */
-    }
-    if (!fw_isfinite(d)) {
-        *bind = FW_CTRL_SSM_BIND_NO_MOTION;
-        return FW_R(0.0);
     }
     const fw_real m = ssm_margin(cfg);
     const fw_real v_sp = ctrl_ssm_speed_limit(cfg, d, m);
@@ -109,7 +109,7 @@ static fw_real continuous_bound(const fw_ctrl_cfg_t *cfg, fw_real d, uint8_t *bi
 }
 
 /* The separation at which v_allow reaches v (the inverse of continuous_bound), plus the guard. */
-static fw_real caution_radius(const fw_ctrl_cfg_t *cfg, fw_real v)
+fw_real ctrl_ssm_caution_radius(const fw_ctrl_cfg_t *cfg, fw_real v)
 {
     if (!(v > FW_R(0.0))) {
         return FW_R(0.0); /* nothing moves toward the person: never limited, no caution band */
@@ -278,7 +278,7 @@ void ctrl_ssm_prepare(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const kin_frames_t
         }
     }
     for (uint32_t i = 0u; i < SAFETY_NUM_HUMAN_CAPSULES; i++) {
-        r_caution_vol[i] = caution_radius(cfg, c->ssm.v_vol[i]);
+        r_caution_vol[i] = ctrl_ssm_caution_radius(cfg, c->ssm.v_vol[i]);
     }
 }
 
@@ -296,7 +296,7 @@ static fw_real scale_of(const fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const safe
             continue; /* nothing moves toward this volume, or it is not there */
         }
         uint8_t b = FW_CTRL_SSM_BIND_NONE;
-        const fw_real va = continuous_bound(cfg, so->d_cond + fw_max(gap, FW_R(0.0)), &b);
+        const fw_real va = ctrl_ssm_speed_bound(cfg, so->d_cond + fw_max(gap, FW_R(0.0)), &b);
         if (va < k * v) {
             k = va / v;
             *bind = b;
@@ -312,7 +312,7 @@ ctrl_ssm_out_t ctrl_ssm_bound(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const safe
     o.k = FW_R(1.0);
     if (cfg->safety.sup.ssm == SAFETY_SSM_CONTINUOUS) {
         uint8_t b = FW_CTRL_SSM_BIND_NONE;
-        o.v_allow = continuous_bound(cfg, so->d_cond, &b); /* at the closest volume (telemetry) */
+        o.v_allow = ctrl_ssm_speed_bound(cfg, so->d_cond, &b); /* at the closest volume (telemetry) */
         o.k = scale_of(c, cfg, so, &o.bind);
     } else {
         /* STOP_ONLY: the bound of (1) caps the vector field's TCP speed; the LSPB picks its
