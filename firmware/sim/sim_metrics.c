@@ -93,7 +93,8 @@ static void add_approach(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ct
         a->n_stops += stop ? 1u : 0u;
         a->ticks_hold += (t->mode == (uint8_t)SAFETY_MODE_HOLD) ? 1u : 0u;
         a->ticks_stop_band += ((t->sup_flags & SAFETY_FLAG_STOP_BAND) != 0u) ? 1u : 0u;
-        a->ticks_below_release += (t->d_cond < t->r_release_eff) ? 1u : 0u;
+        a->ticks_hold_below_release +=
+            ((t->mode == (uint8_t)SAFETY_MODE_HOLD) && (t->d_cond < t->r_release_eff)) ? 1u : 0u;
         a->ticks_reduced += reduced ? 1u : 0u;
         a->d_cond_min = fw_min(a->d_cond_min, t->d_cond);
     }

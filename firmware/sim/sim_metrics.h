@@ -39,7 +39,8 @@ typedef struct {
     uint32_t n_stops;         /* HOLD entries during the approach (stops) */
     uint32_t ticks_hold;      /* ticks in HOLD [ticks] */
     uint32_t ticks_stop_band; /* ticks with d_cond <= the effective stop radius [ticks] */
-    uint32_t ticks_below_release; /* ticks with d_cond below the effective release radius [ticks] */
+    uint32_t ticks_hold_below_release; /* ticks in HOLD with d_cond below the effective release
+                                          radius: HOLD - this is the release dwell [ticks] */
     uint32_t ticks_reduced;   /* ticks at reduced speed (see sim_metrics_t) [ticks] */
     fw_real d_cond_min;       /* minimum conditioned distance [m] */
     fw_real d_true_min;       /* minimum true clearance [m] (SAFETY_D_FAR: not measured) */

@@ -222,9 +222,9 @@ static void print_run(const char *what, uint32_t sc, fw_real dt, const ssm_run_t
     const uint32_t n = (r->m.n_approaches < SIM_MAX_APPROACHES) ? r->m.n_approaches : SIM_MAX_APPROACHES;
     for (uint32_t i = 0; i < n; i++) {
         const sim_approach_t *a = &r->m.approaches[i];
-        print_message("   approach %u: %.3f..%.3f s stops %u, hold %u ticks, stop band %u, below release %u\n", i,
+        print_message("   approach %u: %.3f..%.3f s stops %u, hold %u ticks, stop band %u, in hold below release %u\n", i,
                       (double)a->t_start, (double)a->t_end, a->n_stops, a->ticks_hold, a->ticks_stop_band,
-                      a->ticks_below_release);
+                      a->ticks_hold_below_release);
     }
 }
 
@@ -255,7 +255,7 @@ static void check_continuous(uint32_t sc, fw_real dt)
     for (uint32_t i = 0; i < n; i++) {
         const sim_approach_t *a = &r.m.approaches[i];
         assert_true(a->n_stops <= ((a->ticks_stop_band > 0u) ? 1u : 0u));
-        assert_true(a->ticks_hold <= a->ticks_below_release + r.t_release_ticks + 1u);
+        assert_true(a->ticks_hold <= a->ticks_hold_below_release + r.t_release_ticks + 1u);
     }
     /* stops and resumes within the joint limits (the float bound of test_ctrl_human.c) */
     assert_le(r.ddq_max_ratio, 1.0 + TOL(1e-9, 0.07));

@@ -107,7 +107,7 @@ int fwsim_write_summary(const char *path, const char *scenario_path, const fw_ct
         cJSON_AddBoolToObject(ap, "entered_stop_band", a->ticks_stop_band > 0u);
         cJSON_AddNumberToObject(ap, "time_in_hold_s", a->ticks_hold * (double)m->dt);
         cJSON_AddNumberToObject(ap, "time_in_stop_band_s", a->ticks_stop_band * (double)m->dt);
-        cJSON_AddNumberToObject(ap, "time_below_release_s", a->ticks_below_release * (double)m->dt);
+        cJSON_AddNumberToObject(ap, "time_in_hold_below_release_s", a->ticks_hold_below_release * (double)m->dt);
         cJSON_AddNumberToObject(ap, "time_reduced_speed_s", a->ticks_reduced * (double)m->dt);
         cJSON_AddNumberToObject(ap, "d_cond_min_m", (double)a->d_cond_min);
         cJSON_AddItemToObject(ap, "d_true_min_m",
