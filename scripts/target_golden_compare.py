@@ -60,12 +60,16 @@ BOUNDS = {
     "sup.speed_scale": ("abs", 5e-6, "tests/safety/test_supervisor.c (float)"),
     "sup.posture_gain": ("abs", 5e-6, "as speed_scale"),
     "sup.cfg_gain": ("rel", 2.0 ** -23, "a decimal constant rounded to float"),
-    # S4 closed loop (3600 ticks): float and double runs drift apart by rounding, held together by
-    # the position loop; a supervisor threshold crossed a tick apart, and the resume speed taken
-    # from the separation at that tick, shift the motion by a few ticks of travel (0.35 m/s over
-    # ~0.3 m of lever: ~1e-3 rad per tick). Measured worst 3.0e-3 rad; the bound is 5e-3.
+    # S4 closed loop (5600 ticks, continuous SSM since issue 19): float and double runs drift
+    # apart by rounding, held together by the position loop; a supervisor threshold crossed a
+    # tick apart shifts the motion by a few ticks of travel (0.35 m/s over ~0.3 m of lever:
+    # ~1e-3 rad per tick). Measured worst 4.6e-4 rad (3.0e-3 with the stop-and-go before issue
+    # 19, whose resume speed was taken from the separation at the release tick); the bound is 5e-3.
     "s4.q_cmd": ("abs", 5e-3, "closed-loop drift of the float build [rad]"),
     "s4.d_cond": ("abs", 2e-3, "as q_cmd, through the proxies [m]"),
+    # k = v_allow(d)/v_nom: dk/dd <= 1/(v_nom (v_h/a + T_r)) ~ 2.3 1/m at S4's v_nom ~0.3 m/s,
+    # times the d_cond bound 2e-3 m -> 5e-3. Measured worst 3.2e-4.
+    "s4.k_ssm": ("abs", 5e-3, "SSM time scale through d_cond (ctrl_ssm.c) [-]"),
 }
 
 QEMU_TIMEOUT_S = 60

@@ -1,18 +1,20 @@
 /*
  * golden_s4.c - golden vectors of a recorded stretch of S4 ticks: the whole controller
- * (fw_ctrl_tick, S4 defaults at 1 ms) closed loop on the kinematic plant with the synthetic
- * person, 3600 ticks from the ready pose: start-up release, LSPB motion, the person's reach
- * (CAUTION, HOLD) and the first resume. Every 8th tick: the mode and cause (x: compared with the
- * host float build only, since a float/double threshold crossing may move a transition by a
- * tick), the joint command and the conditioned distance (r). The inputs are the same bits on
- * every build, so target == host float bit for bit holds for the whole pipeline.
+ * (fw_ctrl_tick, S4 defaults at 1 ms: continuous SSM, issue 19) closed loop on the kinematic
+ * plant with the synthetic person, 5600 ticks from the ready pose: start-up release, the LSPB
+ * on its time-scaled clock slowing as the person approaches (CAUTION, k < 1), the person's
+ * reach (HOLD) and the resume after the withdrawal. Every 8th tick: the mode and cause (x:
+ * compared with the host float build only, since a float/double threshold crossing may move a
+ * transition by a tick), the joint command, the conditioned distance and the SSM time scale k
+ * (r). The inputs are the same bits on every build, so target == host float bit for bit holds
+ * for the whole pipeline. (Until issue 19 the stretch was 3600 ticks of stop-and-go.)
  */
 #include "golden.h"
 
 #include "ctrl.h"
 #include "sim.h"
 
-#define S4_TICKS 3600u
+#define S4_TICKS 5600u
 #define S4_EVERY 8u
 
 static fw_ctrl_cfg_t g_cfg;
@@ -48,6 +50,7 @@ void golden_suite_s4(void)
             golden_xint("s4.cause", c, 0, g_out.tel.cause);
             golden_reals("s4.q_cmd", c, g_out.q_cmd, PANDA_NUM_JOINTS);
             golden_real("s4.d_cond", c, 0, g_out.tel.d_cond);
+            golden_real("s4.k_ssm", c, 0, g_out.tel.k_ssm);
         }
     }
 }
