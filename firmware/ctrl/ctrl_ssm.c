@@ -25,7 +25,7 @@
  *     k = min(1, min_v v_allow(d_v) / v_vol),   d_v = d_cond + (d_volume - d_min):
  * every body part has its own bound at its own separation (conditioned as the closest one), so
  * a switch of the closest body part cannot raise v_r past the bound. The LSPB's rate at k = 1
- * is its sdot_max; the vector field's the upper bound min(twist cap, max(floor,
+ * is its planned peak rate (traj_lspb_rate_ref, the rate k scales); the vector field's the upper bound min(twist cap, max(floor,
  * min(k_vf d, v_cap(d)))) of its commanded speed. The telemetry's v_allow is (1)-(2) at d_cond.
  *
  * Agreement with the supervisor. Before the safety step each volume gets its caution radius,
@@ -134,14 +134,11 @@ static fw_real task_direction(const fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, cons
         dir[i] = FW_R(0.0);
     }
     if (cfg->task == FW_CTRL_TASK_LSPB) {
-        if ((c->lspb.mode == TRAJ_MODE_DONE) || (c->lspb.mode == TRAJ_MODE_INVALID)) {
-            return FW_R(0.0);
-        }
         for (uint32_t i = 0u; i < 3u; i++) {
             dir[i] = c->lspb.path.dp_B.v[i];
             dir[i + 3u] = c->lspb.path.w_B.v[i];
         }
-        return c->lspb.lim.sdot_max;
+        return traj_lspb_rate_ref(&c->lspb); /* the planned rate k scales; 0 when done */
     }
     if ((cfg->task != FW_CTRL_TASK_VFIELD) || (c->vfield.phase != TRAJ_VF_APPROACH)) {
         return FW_R(0.0);

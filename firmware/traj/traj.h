@@ -219,6 +219,11 @@ typedef struct {
     uint32_t level;        /* time-scale step of the request in force, 0..TRAJ_SCALE_LEVELS */
     int64_t u_tgt;         /* SCALE: target velocity [quanta of plan.q_v] = level cap */
     bool landing;          /* BRAKE: the stop ends the time-scaled move (not a pause) */
+    fw_real rest_len;      /* HOLD after a landing: the exact rest of the move (W - w) q_s [-]
+                              for its re-plan; 0 otherwise (the re-plan takes 1 - s) */
+    fw_real sdot_ref;      /* the planned rate k scales: the peak rate of the move's first plan
+                              (from rest at s = 0, after init or a new goal) [1/s] */
+    bool ref_pending;      /* the next plan from rest is a move's first: it sets sdot_ref */
 } traj_lspb_t;
 
 /* Progress-only sample (traj_lspb_advance): what fwcli and batch tools need. */
@@ -278,6 +283,9 @@ fw_status_t traj_lspb_step_scaled(traj_lspb_t *lspb, bool pause_requested, fw_re
                                   traj_lspb_out_t *out);
 fw_status_t traj_lspb_advance_scaled(traj_lspb_t *lspb, bool pause_requested, fw_real k,
                                      traj_lspb_sample_t *out);
+/* The planned rate k scales [1/s]: the peak rate of the move's plan (<= sdot_max); a resumed
+ * rest or the rest of a landing keeps it. 0 when DONE or INVALID. */
+fw_real traj_lspb_rate_ref(const traj_lspb_t *lspb);
 /* New goal while held (HOLD) or finished (DONE): the new move starts at the current reference
  * pose T_B(s), s restarts at 0 and the object holds until the next step without a pause
  * request. FW_ERR_STATE while moving (pause first); on any error the old move is kept. */

@@ -18,6 +18,11 @@ void traj_sched_totals(traj_sched_t *sc, int64_t u0);
 fw_status_t traj_plan_speed_try(const traj_plan_t *rplan, int64_t u0, int32_t a0, int64_t u_t,
                                 traj_sched_t *sched);
 
+/* traj_plan_rest_to_rest from s0 to 1 over the length L given (the exact integer remainder of
+ * a landing, (W - w) q_s: the same on every build, where 1 - s carries the rounding of s). */
+fw_status_t traj_plan_rest_to_end(fw_real s0, fw_real L, const traj_lspb_lim_t *lim, fw_real dt,
+                                  traj_plan_t *plan, traj_sched_t *sched);
+
 /* LSPB state helpers (traj_lspb.c) used by the time-scaled mode (traj_scale.c). */
 /* Start executing sched from its first piece. */
 void traj_lspb_start_sched(traj_lspb_t *l, const traj_sched_t *sched, traj_lspb_mode_t mode);

@@ -40,6 +40,7 @@ static void state_rest(traj_lspb_t *l, fw_real s)
     l->refine = 1u;
     l->u_tgt = 0;
     l->landing = false;
+    l->rest_len = FW_R(0.0);
 }
 
 /* Plan the rest of the move from (s, 0) to s = 1 with the bounds in force (resume, start). */
@@ -58,13 +59,18 @@ static fw_status_t plan_from_rest(traj_lspb_t *l)
     }
     traj_plan_t plan;
     traj_sched_t sched;
-    st = traj_plan_rest_to_rest(l->s, FW_R(1.0), &lim, l->cfg.dt, &plan, &sched);
+    st = (l->rest_len > FW_R(0.0)) ? traj_plan_rest_to_end(l->s, l->rest_len, &lim, l->cfg.dt, &plan, &sched)
+                                   : traj_plan_rest_to_rest(l->s, FW_R(1.0), &lim, l->cfg.dt, &plan, &sched);
     if (st != FW_OK) {
         return st;
     }
     l->lim = lim;
     l->plan = plan;
     l->sched = sched;
+    if (l->ref_pending) { /* the move's plan: the rate its time scale k refers to */
+        l->sdot_ref = plan.q_v * (fw_real)((int64_t)plan.n_r * ((int64_t)plan.n_r + (int64_t)plan.n_h));
+        l->ref_pending = false;
+    }
     state_rest(l, l->s);
     l->ticks_left = sched.ticks;
     l->mode = TRAJ_MODE_RUN;
@@ -79,6 +85,7 @@ static fw_status_t init_common(traj_lspb_t *l, const traj_lspb_cfg_t *cfg, fw_st
     }
     if (st == FW_OK) {
         l->cfg = *cfg;
+        l->ref_pending = true;
         st = plan_from_rest(l);
     }
     if (st != FW_OK) {
@@ -193,6 +200,7 @@ static void advance(traj_lspb_t *l)
     if ((l->ticks_left == 0u) && (l->mode != TRAJ_MODE_SCALE)) { /* SCALE cruises on at a = 0 */
         if ((l->mode == TRAJ_MODE_BRAKE) && !(l->landing && (l->w == l->plan.W))) {
             l->mode = TRAJ_MODE_HOLD; /* u == 0 here by construction (traj_plan_brake) */
+            l->rest_len = l->landing ? ((fw_real)(l->plan.W - l->w) * l->plan.q_s) : FW_R(0.0);
         } else {
             l->mode = TRAJ_MODE_DONE; /* u == 0 and w == W: s lands on 1 */
         }
@@ -366,10 +374,12 @@ fw_status_t traj_lspb_set_goal(traj_lspb_t *lspb, const fw_tf_t *T_B_goal)
     if (st == FW_OK) {
         st = traj_lspb_limits(&lspb->cfg, path.D, path.theta, &lim);
     }
+    fw_real ref = FW_R(0.0);
     if ((st == FW_OK) && !lim.zero_length) {
         traj_plan_t plan; /* validate only: the plan is rebuilt when the hold is released */
         traj_sched_t sched;
         st = traj_plan_rest_to_rest(FW_R(0.0), FW_R(1.0), &lim, lspb->cfg.dt, &plan, &sched);
+        ref = plan.q_v * (fw_real)((int64_t)plan.n_r * ((int64_t)plan.n_r + (int64_t)plan.n_h));
     }
     if (st != FW_OK) {
         return st;
@@ -379,6 +389,8 @@ fw_status_t traj_lspb_set_goal(traj_lspb_t *lspb, const fw_tf_t *T_B_goal)
     const int32_t a_last = lspb->a;
     lspb->path = path;
     lspb->lim = lim;
+    lspb->ref_pending = true; /* the plan at the release of the hold is the new move's */
+    lspb->sdot_ref = ref;     /* the same plan, unless the bounds change before the release */
     state_rest(lspb, FW_R(0.0));
     lspb->a = a_last;
     lspb->mode = TRAJ_MODE_HOLD;

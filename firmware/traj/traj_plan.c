@@ -172,19 +172,15 @@ static bool ticks_ceil(fw_real t, fw_real dt, uint32_t *n)
     return true;
 }
 
-fw_status_t traj_plan_rest_to_rest(fw_real s0, fw_real s1, const traj_lspb_lim_t *lim, fw_real dt,
-                                   traj_plan_t *plan, traj_sched_t *sched)
+/* The plan over length L from s0 to s1 (L = s1 - s0, or the exact remainder of a landing). */
+static fw_status_t plan_len(fw_real s0, fw_real s1, fw_real L, const traj_lspb_lim_t *lim, fw_real dt,
+                            traj_plan_t *plan, traj_sched_t *sched)
 {
-    FW_CHECK((lim != NULL) && (plan != NULL) && (sched != NULL), FW_ERR_ARG);
-    traj_sched_clear(sched);
-    FW_CHECK(fw_isfinite(s0) && fw_isfinite(s1) && fw_isfinite(dt), FW_ERR_NANINF);
-    FW_CHECK((s0 >= FW_R(0.0)) && (s1 <= FW_R(1.0)) && (s0 < s1) && (dt > FW_R(0.0)), FW_ERR_ARG);
     const fw_real V = lim->sdot_max;
     const fw_real A = lim->sddot_max;
     const fw_real J = lim->sdddot_max;
     FW_CHECK(fw_isfinite(V) && fw_isfinite(A) && fw_isfinite(J), FW_ERR_NANINF);
     FW_CHECK((V > FW_R(0.0)) && (A > FW_R(0.0)) && (J > FW_R(0.0)), FW_ERR_ARG);
-    const fw_real L = s1 - s0;
     fw_real tj;
     fw_real th;
     fw_real tc;
@@ -240,4 +236,25 @@ fw_status_t traj_plan_rest_to_rest(fw_real s0, fw_real s1, const traj_lspb_lim_t
     FW_CHECK((sched->du == 0) && (sched->dw == plan->W) && (sched->ticks == plan_ticks(plan)),
              FW_ERR_STATE);
     return FW_OK;
+}
+
+fw_status_t traj_plan_rest_to_rest(fw_real s0, fw_real s1, const traj_lspb_lim_t *lim, fw_real dt,
+                                   traj_plan_t *plan, traj_sched_t *sched)
+{
+    FW_CHECK((lim != NULL) && (plan != NULL) && (sched != NULL), FW_ERR_ARG);
+    traj_sched_clear(sched);
+    FW_CHECK(fw_isfinite(s0) && fw_isfinite(s1) && fw_isfinite(dt), FW_ERR_NANINF);
+    FW_CHECK((s0 >= FW_R(0.0)) && (s1 <= FW_R(1.0)) && (s0 < s1) && (dt > FW_R(0.0)), FW_ERR_ARG);
+    return plan_len(s0, s1, s1 - s0, lim, dt, plan, sched);
+}
+
+fw_status_t traj_plan_rest_to_end(fw_real s0, fw_real L, const traj_lspb_lim_t *lim, fw_real dt,
+                                  traj_plan_t *plan, traj_sched_t *sched)
+{
+    FW_CHECK((lim != NULL) && (plan != NULL) && (sched != NULL), FW_ERR_ARG);
+    traj_sched_clear(sched);
+    FW_CHECK(fw_isfinite(s0) && fw_isfinite(L) && fw_isfinite(dt), FW_ERR_NANINF);
+    FW_CHECK((s0 >= FW_R(0.0)) && (s0 < FW_R(1.0)) && (L > FW_R(0.0)) && (L <= FW_R(1.0)) && (dt > FW_R(0.0)),
+             FW_ERR_ARG);
+    return plan_len(s0, FW_R(1.0), L, lim, dt, plan, sched);
 }

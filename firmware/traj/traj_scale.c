@@ -1,10 +1,11 @@
 /*
  * traj_scale.c - the LSPB on a time-scaled clock (DESIGN 13, continuous SSM): the progress rate
- * is capped at k sdot_max, k in [0, 1] requested every tick, and every change of the cap is a
- * jerk-limited speed change within the move's sddot_max and sdddot_max (traj_speed.c).
+ * is capped at k times the planned rate (the peak rate of the move's plan, traj_lspb_rate_ref),
+ * k in [0, 1] requested every tick, and every change of the cap is a jerk-limited speed change
+ * within the move's sddot_max and sdddot_max (traj_speed.c).
  *
  * Per tick, in the refined integer units of traj_speed.c (exact: no drift, s non-decreasing):
- *   RUN   -> SCALE   k < 1 and the nominal would exceed the cap k sdot_max: speed change from
+ *   RUN   -> SCALE   k < 1 and the nominal would exceed the cap: speed change from
  *                    the nominal state (u, a) to the cap; if even a stop from here would pass
  *                    s = 1, the nominal deceleration to s = 1 is finished instead (FINISH, as
  *                    for a pause);
@@ -27,11 +28,17 @@
  * search is bounded and a lower target is always on the safe side). */
 #define SCALE_TARGET_TRIES 4
 
-/* The cap [quanta of the current plan] of time-scale step `level`:
- * floor((level / LEVELS) sdot_max / q_v), with cap q_v <= (level / LEVELS) sdot_max. */
+/* The plan's own peak velocity n_r (n_r + n_h) [quanta of the current units]. */
+static int64_t peak_quanta(const traj_lspb_t *l)
+{
+    return (int64_t)l->plan.n_r * ((int64_t)l->plan.n_r + (int64_t)l->plan.n_h) * (int64_t)l->refine;
+}
+
+/* The cap [quanta of the current units] of time-scale step `level`: floor((level / LEVELS)
+ * sdot_ref / q_v), with cap q_v <= (level / LEVELS) sdot_ref. */
 static int64_t cap_quanta(const traj_lspb_t *l, uint32_t level)
 {
-    const fw_real v = ((fw_real)level / (fw_real)TRAJ_SCALE_LEVELS) * l->lim.sdot_max;
+    const fw_real v = ((fw_real)level / (fw_real)TRAJ_SCALE_LEVELS) * l->sdot_ref;
     const fw_real x = fw_floor(v / l->plan.q_v);
     int64_t c = (x >= FW_R(4.0e18)) ? INT64_C(4000000000000000000) : (int64_t)fw_max(x, FW_R(0.0));
     for (uint32_t i = 0u; (i < 4u) && (c > 0) && ((fw_real)c * l->plan.q_v > v); i++) {
@@ -62,8 +69,10 @@ static void stop_now(traj_lspb_t *l, bool landing)
     }
     l->landing = landing;
     traj_lspb_start_sched(l, &sc, (sc.ticks == 0u) ? TRAJ_MODE_HOLD : TRAJ_MODE_BRAKE);
-    if ((sc.ticks == 0u) && landing && (l->w == l->plan.W)) {
-        l->mode = TRAJ_MODE_DONE;
+    if ((sc.ticks == 0u) && landing) { /* already at rest: the landing is over */
+        l->mode = (l->w == l->plan.W) ? TRAJ_MODE_DONE : TRAJ_MODE_HOLD;
+        l->rest_len = (fw_real)(l->plan.W - l->w) * l->plan.q_s;
+        l->landing = false;
     }
 }
 
@@ -96,10 +105,8 @@ static bool retarget(traj_lspb_t *l, int64_t c)
 
 void traj_scale_enter(traj_lspb_t *l, uint32_t level)
 {
-    /* the nominal's largest velocity n_r (n_r + n_h): below the cap it needs no scaling */
-    const int64_t u_peak = (int64_t)l->plan.n_r * ((int64_t)l->plan.n_r + (int64_t)l->plan.n_h);
-    if ((l->refine != 1u) || (cap_quanta(l, level) >= u_peak)) {
-        return;
+    if ((l->refine != 1u) || (level >= TRAJ_SCALE_LEVELS) || (cap_quanta(l, level) >= peak_quanta(l))) {
+        return; /* the nominal stays at or below the cap (a resumed rest, the rest of a landing) */
     }
     traj_plan_t rp;
     uint32_t K = 1u;
@@ -142,4 +149,12 @@ void traj_scale_update(traj_lspb_t *l, uint32_t level)
 void traj_scale_stop(traj_lspb_t *l)
 {
     stop_now(l, false);
+}
+
+fw_real traj_lspb_rate_ref(const traj_lspb_t *l)
+{
+    if ((l == (const traj_lspb_t *)0) || (l->mode == TRAJ_MODE_DONE) || (l->mode == TRAJ_MODE_INVALID)) {
+        return FW_R(0.0);
+    }
+    return l->sdot_ref;
 }

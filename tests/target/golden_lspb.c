@@ -1,9 +1,9 @@
 /*
  * golden_lspb.c - golden vectors of the LSPB time law with pause/resume (traj_lspb_init,
- * traj_lspb_init_line, traj_lspb_step, traj_lspb_set_goal): straight and rotation-dominated
+ * traj_lspb_init_line, traj_lspb_step(_scaled), traj_lspb_set_goal): straight and rotation-dominated
  * canonical moves, seeded pose-to-pose moves at T_c = 1 ms and 5 ms, pause windows during the
- * cruise and during the first blend, a new goal after the first one is reached, and a
- * zero-length move. Per case: the plan's integers after init; per tick: status, phase, ticks
+ * cruise and during the first blend, a new goal after the first one is reached, a
+ * zero-length move, and two moves on the time-scaled clock (traj_lspb_step_scaled, issue 19). Per case: the plan's integers after init; per tick: status, phase, ticks
  * left, s, sdot, sddot; every GOLDEN_LSPB_POSE_EVERY ticks the reference pose and the
  * feed-forward twist (golden.h for the output format).
  */
@@ -22,15 +22,21 @@ typedef struct {
     float D, theta;       /* [m], [rad] (line moves) */
     uint32_t pause0, pause1; /* pause requested on ticks [pause0, pause1) */
     int second_goal;      /* 1: a new seeded goal once the first is reached */
+    uint32_t kt0, kt1;    /* time scale (issue 19): k = ka on ticks [kt0, kt1), kb from kt1 on */
+    float ka, kb;         /* [-] (1, 1: the unscaled step) */
 } lspb_case_t;
 
 static const lspb_case_t CASES[] = {
-    {0.001f, 1, 0.3f, 0.0f, 0u, 0u, 0},
-    {0.001f, 1, 0.05f, 1.2f, 0u, 0u, 0},
-    {0.001f, 0, 0.0f, 0.0f, 250u, 450u, 0},
-    {0.005f, 0, 0.0f, 0.0f, 30u, 31u, 0},
-    {0.001f, 0, 0.0f, 0.0f, 400u, 420u, 1},
-    {0.001f, 1, 0.0f, 0.0f, 0u, 0u, 0},
+    {0.001f, 1, 0.3f, 0.0f, 0u, 0u, 0, 0u, 0u, 1.0f, 1.0f},
+    {0.001f, 1, 0.05f, 1.2f, 0u, 0u, 0, 0u, 0u, 1.0f, 1.0f},
+    {0.001f, 0, 0.0f, 0.0f, 250u, 450u, 0, 0u, 0u, 1.0f, 1.0f},
+    {0.005f, 0, 0.0f, 0.0f, 30u, 31u, 0, 0u, 0u, 1.0f, 1.0f},
+    {0.001f, 0, 0.0f, 0.0f, 400u, 420u, 1, 0u, 0u, 1.0f, 1.0f},
+    {0.001f, 1, 0.0f, 0.0f, 0u, 0u, 0, 0u, 0u, 1.0f, 1.0f},
+    /* time-scaled (traj_scale.c): slowed in the first blend, then back to full speed; k = 0
+     * (a freeze) and a creep to the end on the 5 ms grid */
+    {0.001f, 0, 0.0f, 0.0f, 0u, 0u, 0, 60u, 700u, 0.4f, 1.0f},
+    {0.005f, 1, 0.3f, 0.0f, 0u, 0u, 0, 20u, 60u, 0.0f, 0.15f},
 };
 
 /* Seeded pose: position in a 0.4 x 0.6 x 0.4 m box in front of the robot, rotation exp(w),
@@ -104,7 +110,8 @@ static void golden_lspb_case(uint32_t c, const lspb_case_t *lc, golden_rng_t *rn
     for (uint32_t k = 0; k < GOLDEN_LSPB_MAX_TICKS; k++) {
         traj_lspb_out_t o;
         const bool pause = (k >= lc->pause0) && (k < lc->pause1);
-        golden_int("lspb.status", c, k, traj_lspb_step(&l, pause, &o));
+        const float ks = (k < lc->kt0) ? 1.0f : ((k < lc->kt1) ? lc->ka : lc->kb);
+        golden_int("lspb.status", c, k, traj_lspb_step_scaled(&l, pause, (fw_real)ks, &o));
         golden_int("lspb.phase", c, k, o.phase);
         golden_int("lspb.ticks_left", c, k, o.ticks_left);
         golden_real("lspb.s", c, k, o.s);

@@ -4,10 +4,11 @@
  * exactly on the goal (s == 1, the unscaled end pose bits); k = 0 holds s bit for bit; a lower
  * k takes effect within the jerk-limited bound stated below; k = 1 is the nominal, bit for bit.
  *
+ * k scales the planned rate: the plan's own peak rate sdot_ref (traj_lspb_rate_ref, <= sdot_max).
  * Bound for a lower k (the same form as the pause bound of test_lspb_pause.c, with the speed
  * excess in place of the speed): requested at (sdot0, sddot0), sdot is at or below the new cap
- * k_q sdot_max (k_q = floor(64 k)/64) within
- *     (max(sdot0 - k_q sdot_max, 0) + max(sddot0, 0)^2 / (2 J)) / A + (|sddot0| + 2 A) / J + 4 ticks,
+ * k_q sdot_ref (k_q = floor(64 k)/64) within
+ *     (max(sdot0 - k_q sdot_ref, 0) + max(sddot0, 0)^2 / (2 J)) / A + (|sddot0| + 2 A) / J + 4 ticks,
  * unless a stop from that state would already pass s = 1: then the nominal deceleration to
  * s = 1 is finished (as for a pause) and the move is at rest at s = 1 within the pause bound.
  * Tolerances: those of lspb_check.h (relative 1e-9 double, 1e-5 float, plus the quantisation
@@ -137,7 +138,7 @@ static void ks_run(const lc_case_t *c, const kprof_t *p, long max_ticks, bool fu
         /* a lower cap (not a stop: that is the pause's bound) */
         if (level < level_prev && level > 0u && !pause) {
             const double ap = fmax(a_prev, 0.0);
-            const double cap = (double)level / TRAJ_SCALE_LEVELS * b.V;
+            const double cap = (double)level / TRAJ_SCALE_LEVELS * (double)traj_lspb_rate_ref(&l);
             pend.start = k;
             pend.cap = cap;
             pend.level = level;
@@ -431,7 +432,7 @@ static void test_k_zero_holds_s_bit_for_bit(void **state)
     assert_true(o.s > s_held); /* resumes on the tick k rises (one tick at rest has passed) */
 }
 
-/* At a constant k the move cruises at the cap floor(64 k)/64 sdot_max (within one velocity
+/* At a constant k the move cruises at the cap floor(64 k)/64 sdot_ref (within one velocity
  * quantum of the scaled mode's units) and still lands exactly on s = 1; a lower k makes the
  * move take longer. */
 static void test_constant_k_cruises_at_the_cap_and_lands_exactly(void **state)
@@ -445,7 +446,9 @@ static void test_constant_k_cruises_at_the_cap_and_lands_exactly(void **state)
         const traj_lspb_cfg_t cfg = lc_cfg(&c);
         traj_lspb_t l;
         assert_int_equal(traj_lspb_init_line(&l, &cfg, (fw_real)c.D, FW_R(0.0)), FW_OK);
-        const double cap = floor(ks[j] * 64.0) / 64.0 * b.V;
+        const double ref = (double)traj_lspb_rate_ref(&l);
+        assert_true(ref <= b.V * (1.0 + LC_REL) && ref >= 0.9 * b.V); /* the planned peak, near sdot_max */
+        const double cap = floor(ks[j] * 64.0) / 64.0 * ref;
         double vmax = 0.0, q_v = 0.0;
         long k = 0;
         traj_lspb_out_t o;
@@ -461,7 +464,7 @@ static void test_constant_k_cruises_at_the_cap_and_lands_exactly(void **state)
         assert_true(o.phase == TRAJ_LSPB_DONE && o.s == FW_R(1.0));
         assert_le(vmax, cap * (1.0 + LC_REL));
         assert_true(q_v > 0.0);
-        assert_le(cap - vmax, q_v * (1.0 + TOL(1e-9, 1e-3)));
+        assert_le(cap - vmax, q_v * (1.0 + LC_REL) + 4.0 * LC_EPS * cap); /* + float sampling of sdot */
         assert_true(k > prev_done);
         prev_done = k;
     }
