@@ -1,5 +1,5 @@
 """Host-in-the-loop (issue 7): a lockstep S4 run through hostsim and fw_host over LCM shows
-TRACK -> HOLD -> RECOVERY -> TRACK and reaches the target; two runs give identical logs; the
+a stop after the start-up release, RECOVERY and TRACK after it, and reaches the target; two runs give identical logs; the
 firmware's distance is conservative against the simulator's true clearance."""
 
 import math
@@ -29,7 +29,9 @@ def test_s4_goes_track_hold_recovery_track_and_reaches_the_target(two_runs):
             seq.append(MODES[m.mode])
     text = " ".join(seq)
     print(text)
-    i = seq.index("HOLD", seq.index("TRACK"))  # a stop after tracking began
+    # a stop after the start-up release (INIT -> HOLD -> RECOVERY): with continuous SSM (issue 19)
+    # the motion next to the person runs in CAUTION (k < 1), so TRACK may come only at the end
+    i = seq.index("HOLD", seq.index("RECOVERY"))
     assert "RECOVERY" in seq[i:] and "TRACK" in seq[seq.index("RECOVERY", i):]
     assert "FAULT" not in seq
     # the target is reached: LSPB progress 1 and the TCP within 5 cm of the goal (0.468, -0.36, 1.3)
