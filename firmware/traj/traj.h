@@ -26,6 +26,24 @@
  * Resume: the rest of the move is re-planned from (s, 0) with the bounds in force. A new goal
  * while held restarts from the current reference pose (s restarts at 0 on the new segment, so
  * the pose is continuous).
+ *
+ * Time scaling (DESIGN 13, continuous SSM; traj_scale.c, traj_speed.c). traj_lspb_step_scaled
+ * runs the progress on a scaled clock: sdot <= k sdot_ref, k in [0, 1] a level requested every
+ * tick (in steps of 1/TRAJ_SCALE_LEVELS, rounded down), sdot_ref the planned rate (the peak
+ * rate of the move's plan, traj_lspb_rate_ref). Every change of the cap is a speed change on
+ * the same integer grid as the pause: the acceleration ramps by at most sdddot_max dt per tick
+ * to at most sddot_max and back, landing exactly on the new cap, so the move's sddot_max and
+ * sdddot_max hold on every tick whatever k does (raising k is limited exactly like lowering
+ * it), s never decreases, and the pose is always T(s) of the planned path, bit for bit. k = 1
+ * is the nominal, bit for bit; k = 0 is a pause (the same stop, then s held bit-identical). A
+ * lower k is in force (sdot <= k sdot_ref) within
+ *     (max(sdot0 - k sdot_ref, 0) + max(sddot0, 0)^2/(2 J))/A + (|sddot0| + 2 A)/J + 4 ticks
+ * of the request (the pause bound with the speed excess for the speed; tested over 10,000 random
+ * k profiles, worst 0.99 tick beyond the closed form), unless the move is already within a stop
+ * of s = 1: then the nominal deceleration to s = 1 is finished, as for a pause. The end: a
+ * look-ahead keeps a stop from the next tick's state inside s = 1; where it would not fit, the
+ * move stops at or before s = 1 (within one tick of travel) and the exact integer rest is
+ * re-planned from rest like a resume (about 0.05 s in S4), so s = 1 is reached exactly, at rest.
  */
 #ifndef TRAJ_H
 #define TRAJ_H

@@ -29,7 +29,11 @@ void traj_lspb_start_sched(traj_lspb_t *l, const traj_sched_t *sched, traj_lspb_
 /* The acceleration the next tick of the schedule applies [quanta], without advancing. */
 int32_t traj_lspb_next_accel(const traj_lspb_t *l);
 
-/* Time-scaled mode (traj_scale.c): called once per tick before the advance. */
+/* Time-scaled mode (traj_scale.c). The step of a request: floor(k TRAJ_SCALE_LEVELS), k
+ * clamped into [0, 1], 0 for NaN; *st FW_ERR_NANINF / FW_ERR_ARG for a non-finite /
+ * out-of-range k. */
+uint32_t traj_scale_level(fw_real k, fw_status_t *st);
+/* Called once per tick before the advance. */
 void traj_scale_enter(traj_lspb_t *l, uint32_t level);
 void traj_scale_update(traj_lspb_t *l, uint32_t level);
 /* A stop (pause, k = 0) from the time-scaled mode; it always fits before s = 1. */

@@ -249,27 +249,6 @@ static void update_outputs(traj_lspb_t *l, bool moved)
     l->sddot = moved ? l->plan.q_a * (fw_real)l->a : FW_R(0.0);
 }
 
-/* The time-scale step of a request: floor(k TRAJ_SCALE_LEVELS), k clamped into [0, 1], 0 for
- * NaN. *st: FW_ERR_NANINF / FW_ERR_ARG for a non-finite / out-of-range k. */
-static uint32_t scale_level(fw_real k, fw_status_t *st)
-{
-    *st = FW_OK;
-    if (!fw_isfinite(k)) {
-        *st = FW_ERR_NANINF;
-        return (k > FW_R(0.0)) ? TRAJ_SCALE_LEVELS : 0u; /* +Inf is "no limit", NaN a stop */
-    }
-    if ((k < FW_R(0.0)) || (k > FW_R(1.0))) {
-        *st = FW_ERR_ARG;
-    }
-    if (!(k > FW_R(0.0))) {
-        return 0u;
-    }
-    if (k >= FW_R(1.0)) {
-        return TRAJ_SCALE_LEVELS;
-    }
-    return (uint32_t)fw_floor(k * (fw_real)TRAJ_SCALE_LEVELS); /* < LEVELS: k < 1 */
-}
-
 fw_status_t traj_lspb_advance(traj_lspb_t *lspb, bool pause_requested, traj_lspb_sample_t *out)
 {
     return traj_lspb_advance_scaled(lspb, pause_requested, FW_R(1.0), out);
@@ -291,7 +270,7 @@ fw_status_t traj_lspb_advance_scaled(traj_lspb_t *lspb, bool pause_requested, fw
         FW_FAULT(FW_ERR_STATE);
     }
     fw_status_t st_k = FW_OK;
-    const uint32_t level = scale_level(k, &st_k);
+    const uint32_t level = traj_scale_level(k, &st_k);
     const bool stop = pause_requested || (level == 0u); /* k = 0 freezes s as a pause does */
     fw_status_t st = FW_OK;
     if ((l->mode == TRAJ_MODE_RUN) && stop) {

@@ -28,6 +28,27 @@
  * search is bounded and a lower target is always on the safe side). */
 #define SCALE_TARGET_TRIES 4
 
+/* The time-scale step of a request: floor(k TRAJ_SCALE_LEVELS), k clamped into [0, 1], 0 for
+ * NaN. *st: FW_ERR_NANINF / FW_ERR_ARG for a non-finite / out-of-range k. */
+uint32_t traj_scale_level(fw_real k, fw_status_t *st)
+{
+    *st = FW_OK;
+    if (!fw_isfinite(k)) {
+        *st = FW_ERR_NANINF;
+        return (k > FW_R(0.0)) ? TRAJ_SCALE_LEVELS : 0u; /* +Inf is "no limit", NaN a stop */
+    }
+    if ((k < FW_R(0.0)) || (k > FW_R(1.0))) {
+        *st = FW_ERR_ARG;
+    }
+    if (!(k > FW_R(0.0))) {
+        return 0u;
+    }
+    if (k >= FW_R(1.0)) {
+        return TRAJ_SCALE_LEVELS;
+    }
+    return (uint32_t)fw_floor(k * (fw_real)TRAJ_SCALE_LEVELS); /* < LEVELS: k < 1 */
+}
+
 /* The plan's own peak velocity n_r (n_r + n_h) [quanta of the current units]. */
 static int64_t peak_quanta(const traj_lspb_t *l)
 {
