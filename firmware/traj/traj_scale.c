@@ -68,29 +68,30 @@ static int64_t cap_quanta(const traj_lspb_t *l, uint32_t level)
     return c;
 }
 
+/* The helpers below share one scratch schedule `sc` of the caller (every entry point declares
+ * one), so no two schedules sit on one chain of stack frames. */
+
 /* Position quanta a stop from (u, a) travels; false if none can be planned. */
-static bool stop_distance(const traj_plan_t *pl, int64_t u, int32_t a, int64_t *dw)
+static bool stop_distance(const traj_plan_t *pl, int64_t u, int32_t a, traj_sched_t *sc, int64_t *dw)
 {
-    traj_sched_t sc;
-    if (traj_plan_speed_try(pl, u, a, 0, &sc) != FW_OK) {
+    if (traj_plan_speed_try(pl, u, a, 0, sc) != FW_OK) {
         return false;
     }
-    *dw = sc.dw;
+    *dw = sc->dw;
     return true;
 }
 
 /* The stop that ends the time-scaled move at or before s = 1 (landing) or pauses it. */
-static void stop_now(traj_lspb_t *l, bool landing)
+static void stop_now(traj_lspb_t *l, bool landing, traj_sched_t *sc)
 {
-    traj_sched_t sc;
-    if (traj_plan_speed(&l->plan, l->u, l->a, 0, &sc) != FW_OK) {
+    if (traj_plan_speed(&l->plan, l->u, l->a, 0, sc) != FW_OK) {
         /* cannot happen (every state of a speed change can stop); the fault is recorded and
          * the supervisor holds; keep the schedule in force */
         return;
     }
     l->landing = landing;
-    traj_lspb_start_sched(l, &sc, (sc.ticks == 0u) ? TRAJ_MODE_HOLD : TRAJ_MODE_BRAKE);
-    if ((sc.ticks == 0u) && landing) { /* already at rest: the landing is over */
+    traj_lspb_start_sched(l, sc, (sc->ticks == 0u) ? TRAJ_MODE_HOLD : TRAJ_MODE_BRAKE);
+    if ((sc->ticks == 0u) && landing) { /* already at rest: the landing is over */
         l->mode = (l->w == l->plan.W) ? TRAJ_MODE_DONE : TRAJ_MODE_HOLD;
         l->rest_len = (fw_real)(l->plan.W - l->w) * l->plan.q_s;
         l->landing = false;
@@ -99,24 +100,23 @@ static void stop_now(traj_lspb_t *l, bool landing)
 
 /* Look-ahead: if after the next tick a stop could no longer end at or before s = 1, stop now
  * (the stop from the current state fits: this check held on the tick before). */
-static void lookahead(traj_lspb_t *l)
+static void lookahead(traj_lspb_t *l, traj_sched_t *sc)
 {
     const int32_t a1 = traj_lspb_next_accel(l);
     const int64_t u1 = l->u + (int64_t)a1;
     const int64_t w1 = l->w + u1;
     int64_t dw = 0;
-    if (!stop_distance(&l->plan, u1, a1, &dw) || (w1 + dw > l->plan.W)) {
-        stop_now(l, true);
+    if (!stop_distance(&l->plan, u1, a1, sc, &dw) || (w1 + dw > l->plan.W)) {
+        stop_now(l, true, sc);
     }
 }
 
 /* Speed change from the current state to the cap c (or a little below it). */
-static bool retarget(traj_lspb_t *l, int64_t c)
+static bool retarget(traj_lspb_t *l, int64_t c, traj_sched_t *sc)
 {
-    traj_sched_t sc;
     for (int64_t i = 0; (i < SCALE_TARGET_TRIES) && (c - i >= 0); i++) {
-        if (traj_plan_speed_try(&l->plan, l->u, l->a, c - i, &sc) == FW_OK) {
-            traj_lspb_start_sched(l, &sc, TRAJ_MODE_SCALE);
+        if (traj_plan_speed_try(&l->plan, l->u, l->a, c - i, sc) == FW_OK) {
+            traj_lspb_start_sched(l, sc, TRAJ_MODE_SCALE);
             l->u_tgt = c - i;
             return true;
         }
@@ -130,13 +130,14 @@ void traj_scale_enter(traj_lspb_t *l, uint32_t level)
         return; /* the nominal stays at or below the cap (a resumed rest, the rest of a landing) */
     }
     traj_plan_t rp;
+    traj_sched_t sc;
     uint32_t K = 1u;
     if (traj_plan_refine(&l->plan, &l->lim, l->cfg.dt, &rp, &K) != FW_OK) {
         return;
     }
     const int64_t Ki = (int64_t)K;
     int64_t dw = 0;
-    if (!stop_distance(&rp, l->u * Ki, l->a * (int32_t)K, &dw) || (l->w * Ki + dw >= rp.W)) {
+    if (!stop_distance(&rp, l->u * Ki, l->a * (int32_t)K, &sc, &dw) || (l->w * Ki + dw >= rp.W)) {
         l->mode = TRAJ_MODE_FINISH; /* within a stop of s = 1: the nominal lands as fast */
         return;
     }
@@ -146,30 +147,32 @@ void traj_scale_enter(traj_lspb_t *l, uint32_t level)
     l->a *= (int32_t)K;
     l->refine = K;
     l->u_tgt = -1;
-    if (!retarget(l, cap_quanta(l, level))) {
-        stop_now(l, false); /* no speed change lands (never seen): stop as for a pause */
+    if (!retarget(l, cap_quanta(l, level), &sc)) {
+        stop_now(l, false, &sc); /* no speed change lands (never seen): stop as for a pause */
         return;
     }
-    lookahead(l);
+    lookahead(l, &sc);
 }
 
 void traj_scale_update(traj_lspb_t *l, uint32_t level)
 {
+    traj_sched_t sc;
     const int64_t c = cap_quanta(l, level);
     if (c < 1) {
-        stop_now(l, false); /* a cap below one quantum is a stop */
+        stop_now(l, false, &sc); /* a cap below one quantum is a stop */
         return;
     }
-    if ((c != l->u_tgt) && !retarget(l, c) && (c < l->u_tgt)) {
-        stop_now(l, false); /* a lower cap that no speed change reaches: stop (never seen) */
+    if ((c != l->u_tgt) && !retarget(l, c, &sc) && (c < l->u_tgt)) {
+        stop_now(l, false, &sc); /* a lower cap that no speed change reaches: stop (never seen) */
         return;
     }
-    lookahead(l);
+    lookahead(l, &sc);
 }
 
 void traj_scale_stop(traj_lspb_t *l)
 {
-    stop_now(l, false);
+    traj_sched_t sc;
+    stop_now(l, false, &sc);
 }
 
 fw_real traj_lspb_rate_ref(const traj_lspb_t *l)
