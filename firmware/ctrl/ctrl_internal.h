@@ -19,9 +19,14 @@ typedef struct {
 
 /* Reference sample and task twist (stages 5-6): xdot [m/s, rad/s, B] after the overrun scale
  * eta, the caps and the rate limiter, with the SSM bound ssm. Fills the task fields of tel. */
+fw_status_t ctrl_task_twist_ssm(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
+                                const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real eta,
+                                fw_real xdot[6], fw_ctrl_telemetry_t *tel);
+/* The same with the bound v_allow [m/s] alone and k = 1 (the stop-and-go tick of before issue
+ * 19; bench/bench_passes.c replays the stages through it). */
 fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                            const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real eta,
-                            fw_real xdot[6], fw_ctrl_telemetry_t *tel);
+                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
+                            fw_ctrl_telemetry_t *tel);
 /* Largest speed [m/s] whose protective separation distance fits the separation d [m] less
  * margin [m], S_p(v) <= d - margin (ctrl_ssm.c); FW_REAL_MAX without S_p or without a person. */
 fw_real ctrl_ssm_speed_limit(const fw_ctrl_cfg_t *cfg, fw_real d, fw_real margin);

@@ -145,8 +145,19 @@ static fw_status_t lock_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_t
 }
 
 fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                            const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real eta,
-                            fw_real xdot[6], fw_ctrl_telemetry_t *tel)
+                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
+                            fw_ctrl_telemetry_t *tel)
+{
+    ctrl_ssm_out_t ssm;
+    ssm.v_allow = v_allow;
+    ssm.k = FW_R(1.0);
+    ssm.bind = FW_CTRL_SSM_BIND_NONE;
+    return ctrl_task_twist_ssm(c, cfg, T_B_tcp, gate, &ssm, eta, xdot, tel);
+}
+
+fw_status_t ctrl_task_twist_ssm(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
+                                const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real eta,
+                                fw_real xdot[6], fw_ctrl_telemetry_t *tel)
 {
     fw_real raw[6] = {FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0)};
     fw_status_t st;

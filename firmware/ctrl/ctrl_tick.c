@@ -205,7 +205,7 @@ fw_status_t fw_ctrl_tick(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_i
     if (st == FW_OK) {
         const fw_real eta = overrun_prev ? cfg->overrun_gain : FW_R(1.0);
         const ctrl_ssm_out_t ssm = ctrl_ssm_bound(c, cfg, &so, tel); /* v_allow, k (ctrl_ssm.c) */
-        (void)ctrl_task_twist(c, cfg, &f.T_B_T, &so.sup, &ssm, eta, xdot, tel);
+        (void)ctrl_task_twist_ssm(c, cfg, &f.T_B_T, &so.sup, &ssm, eta, xdot, tel);
     }
 
     /* 7-10. secondary bias (posture, joint limits, repulsion), null-space projection with the

@@ -249,7 +249,7 @@ static void run_and_check(seq_t *s, int idx, uint64_t *transitions, uint64_t *ho
     uint32_t overrun_run = 0u;
     for (int k = 0; k < s->len; k++) {
         const tick_in_t *t = &s->in[k];
-        safety_sup_in_t in = {t->d, t->r_in, t->cause, t->target, t->ik, t->overrun, t->internal, t->ack};
+        safety_sup_in_t in = {t->d, t->r_in, t->cause, t->target, t->ik, t->overrun, t->internal, t->ack, 0 /* r_caution_eff_um: unused with ssm = stop_only */};
         safety_sup_out_t *o = &s->out[k];
         if (safety_sup_step(c, &st, &in, &st, o) != FW_OK) {
             dump_and_fail(s, idx, k, "step returned an error on a valid configuration");
