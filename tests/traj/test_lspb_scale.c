@@ -285,9 +285,9 @@ static void random_case(test_rng_t *rng, long i, lc_case_t *c)
 }
 
 /* 10,000 seeded moves, each with a random k profile (constant and ramped pieces, k = 0, creeping
- * k near 0, k = 1) and, one case in 4, a pause window as well. One case in 25 uses random poses
- * and the full step (pose and twist compared with the planned path every tick). The end pose
- * must be the unscaled run's end pose, bit for bit. */
+ * k near 0, k = 1) and, one case in 4, a pause window as well; one case in 25 between random
+ * poses. Every tick of every move: the pose and twist bit for bit the planned path's at that s.
+ * The end pose must be the unscaled run's end pose, bit for bit. */
 static void test_random_k_profiles_keep_the_path_the_bounds_and_the_end_pose(void **state)
 {
     (void)state;
@@ -321,7 +321,7 @@ static void test_random_k_profiles_keep_the_path_the_bounds_and_the_end_pose(voi
             c.win[0][1] = c.win[0][0] + 1 + (long)test_rng_below(&rng, 200u);
         }
         ks_result_t r;
-        ks_run(&c, &p, 64L * (n_nom + 2) + 4L * p.end + 100000L, (i % 25) == 0, &r);
+        ks_run(&c, &p, 64L * (n_nom + 2) + 4L * p.end + 100000L, true, &r);
         if (r.msg[0] != '\0') {
             fail_case(&c, &p, r.msg, i);
         }
