@@ -12,7 +12,7 @@ $(BUILD)/bin/fw_host: $(FWHOST_SRCS) $(wildcard firmware/port/host/fw_host/*.h) 
 	@mkdir -p $(@D)
 	@echo "  CC  [tool] $@"
 	$(Q)$(CC) $(FWHOST_CFLAGS) $(FWHOST_SRCS) $(LCMTYPES_LIB) $(BUILD)/host/libfwport.a $(BUILD)/host/libfw.a \
-	  $(LCM_LIBS) $(CJSON_LIBS) -lm -o $@
+	  $(LCM_LIBS) $(CJSON_LIBS) -pthread -lm -o $@
 
 # needs every firmware module (FW_FULL, top-level Makefile)
 ifneq ($(FW_FULL),)

@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
 # scripts/run_scenario.sh SCENARIO [BUILD] - the main job (make run): a host-in-the-loop run of a
 # collaborative cell. hostsim (ODE, Panda from data/panda.urdf, the person from the scenario's
-# trace) and fw_host (the firmware) run as separate processes talking LCM on loopback, in
-# lockstep; lcm-logger records the bus. Writes runs/<run_uid>/ with the LCM log (standard LCM
-# log format), the scenario file, a manifest (git commit, scenario hash, seed, tool versions),
-# the report and SHA256SUMS, and ends with a one-line summary.
+# trace) and fw_host (the firmware) run as separate processes talking LCM on loopback; lcm-logger
+# records the bus. Writes runs/<run_uid>/:
+#   fw.lcmlog    the firmware's own flight record (every input with its verdict, every output;
+#                lossless by design: a drop is counted, recorded, and fails the run)
+#   run.lcmlog   the bus as lcm-logger saw it (the simulator's view, SIM_TRUTH included)
+#   scenario.ini, trace.csv, manifest.json, report/, SHA256SUMS, fw_host.log, hostsim.log
+# and ends with a one-line summary (lost=fw:N,bus:N: events missing from each log).
+#   MODE=lockstep (default): hostsim steps on each command, fw_host on the virtual clock
+#                 (bit-reproducible); MODE=free-run: real-time pacing, fw_host --hal real
+#                 under SCHED_FIFO where permitted.
+# Exit status: 0 done, 1 a process failed or the firmware record is incomplete, 2 bad scenario.
 set -euo pipefail
 SCENARIO=${1:-s4}
 BUILD=${2:-build}
@@ -15,9 +22,13 @@ case "$SCENARIO" in
 esac
 [[ -f "$SC_FILE" ]] || { echo "run: no scenario file $SC_FILE" >&2; exit 2; }
 
-# What hostsim needs from the scenario: q0, trace, phase, duration, period, seed.
+MODE=${MODE:-lockstep}
+case "$MODE" in lockstep|free-run) ;; *) echo "run: MODE is lockstep or free-run, not $MODE" >&2; exit 2 ;; esac
+
+# What hostsim needs from the scenario: q0, trace, phase, duration, period, seed. A relative trace
+# path resolves as the firmware resolves it: next to the scenario file, then in its parents.
 eval "$("$VENV_PY" - "$SC_FILE" <<'PY'
-import configparser, shlex, sys
+import configparser, os, shlex, sys
 c = configparser.ConfigParser(inline_comment_prefixes=('#',))
 c.read(sys.argv[1])
 g = lambda s, k, d: c.get(s, k, fallback=d).strip()
@@ -25,6 +36,15 @@ source = g('human', 'source', 'none')
 trace = g('human', 'trace', 'none') if source == 'trace' else ''
 if source == 'synthetic':
     sys.exit("run: the scenario's person is synthetic (fwsim only); make run needs human.source = trace")
+if trace and not os.path.isabs(trace):
+    d = os.path.dirname(os.path.abspath(sys.argv[1]))
+    while True:
+        if os.path.exists(os.path.join(d, trace)):
+            trace = os.path.relpath(os.path.join(d, trace))
+            break
+        if d == os.path.dirname(d):
+            sys.exit(f"run: human.trace {trace}: no such file next to the scenario or in a parent directory")
+        d = os.path.dirname(d)
 vals = dict(Q0=g('scene', 'q0_rad', '0,-0.785398163,0,-2.35619449,0,1.57079633,0.785398163').replace(' ', ''),
             TRACE=trace, PHASE=g('human', 'phase_s', '0'), DURATION=g('scenario', 'duration_s', '30'),
             PERIOD=g('timing', 'period_s', '0.001'), SEED=g('scenario', 'seed', '1'))
@@ -51,23 +71,36 @@ trap cleanup EXIT
 # The logger must not fall behind (UDP: a starved receiver drops): above-normal priority if root.
 NICE=(); [[ $(id -u) -eq 0 ]] && NICE=(nice -n -10)
 "${NICE[@]}" lcm-logger --lcm-url="$URL" -q -f "$RUN_DIR/run.lcmlog" & pids+=($!)
-"$BUILD/bin/fw_host" --scenario "$SC_FILE" --lcm-url "$URL" --status-timeout 1.0 > "$RUN_DIR/fw_host.log" 2>&1 & FW_PID=$!
-pids+=($FW_PID)
+FW_ARGS=(--scenario "$SC_FILE" --lcm-url "$URL" --status-timeout 1.0 --record "$RUN_DIR/fw.lcmlog"
+         --run-id "$run_uid" --git-commit "$commit")
+SIM_ARGS=(--lockstep)
+if [[ $MODE == free-run ]]; then
+  FW_ARGS+=(--hal real --status-timeout 0.02)
+  SIM_ARGS=(--free-run)
+fi
+"$BUILD/bin/fw_host" "${FW_ARGS[@]}" > "$RUN_DIR/fw_host.log" 2>&1 & FW_PID=$!
 sleep 0.5
 trace_args=()
 [[ -n "$TRACE" ]] && trace_args=(--trace "$TRACE" --phase-offset "$PHASE")
 set +e
-"$BUILD/bin/hostsim" --lockstep --duration "$DURATION" --period "$PERIOD" --seed "$SEED" --q0 "$Q0" \
+"$BUILD/bin/hostsim" "${SIM_ARGS[@]}" --duration "$DURATION" --period "$PERIOD" --seed "$SEED" --q0 "$Q0" \
   "${trace_args[@]}" --lcm-url "$URL" > "$RUN_DIR/hostsim.log" 2>&1
 sim_rc=$?
+kill -TERM "$FW_PID" 2>/dev/null
+wait "$FW_PID"
+fw_rc=$?
 set -e
-kill -TERM "$FW_PID" 2>/dev/null || true
-sleep 0.5
+sleep 0.3
 cleanup
 pids=()
 if [[ $sim_rc -ne 0 ]]; then
   echo "run: hostsim failed (exit $sim_rc), see $RUN_DIR/hostsim.log" >&2
   tail -n 5 "$RUN_DIR/hostsim.log" >&2
+  exit 1
+fi
+if [[ $fw_rc -ne 0 && $fw_rc -ne 3 ]]; then
+  echo "run: fw_host failed (exit $fw_rc), see $RUN_DIR/fw_host.log" >&2
+  tail -n 5 "$RUN_DIR/fw_host.log" >&2
   exit 1
 fi
 
@@ -86,18 +119,23 @@ man = dict(run_uid=os.path.basename(run_dir), git_commit=commit, scenario=sc,
            tools=dict(cc=ver(['cc', '--version']), lcm_logger=ver(['dpkg-query', '-W', '-f=${Version}', 'liblcm-bin']),
                       ode=ver(['dpkg-query', '-W', '-f=${Version}', 'libode-dev']),
                       urdfdom=ver(['dpkg-query', '-W', '-f=${Version}', 'liburdfdom-dev'])),
-           processes=['hostsim --lockstep', 'fw_host --hal virtual', 'lcm-logger'])
+           mode=os.environ.get('MODE', 'lockstep'),
+           logs={'fw.lcmlog': "the firmware's flight record (fw_host --record)",
+                 'run.lcmlog': 'the bus as lcm-logger recorded it (SIM_TRUTH included)'},
+           processes=['hostsim', 'fw_host', 'lcm-logger'])
 json.dump(man, open(os.path.join(run_dir, 'manifest.json'), 'w'), indent=2)
 PY
 
-if [[ -d tools/report ]]; then
-  PYTHONPATH="tools:$BUILD/lcmtypes/python" "$VENV_PY" -m report "$RUN_DIR/run.lcmlog" --out "$RUN_DIR/report" \
-    --scenario "$SC_FILE" | tail -n 1 > "$RUN_DIR/summary.txt"
-fi
+report_rc=0
+PYTHONPATH="tools:$BUILD/lcmtypes/python" "$VENV_PY" -m report "$RUN_DIR" --quiet > "$RUN_DIR/summary.txt" || report_rc=$?
 (cd "$RUN_DIR" && find . -type f ! -name SHA256SUMS -print0 | sort -z | xargs -0 sha256sum > SHA256SUMS)
 echo "run: $RUN_DIR"
-if [[ -s "$RUN_DIR/summary.txt" ]]; then
-  cat "$RUN_DIR/summary.txt"
-else
-  grep -E 'real-time factor' "$RUN_DIR/hostsim.log" | tail -n 1
+tail -n 1 "$RUN_DIR/summary.txt"
+if [[ $fw_rc -eq 3 || $report_rc -eq 3 ]]; then
+  echo "run: the firmware's flight record is incomplete (see $RUN_DIR/fw_host.log and the report's first lines)" >&2
+  exit 1
+fi
+if [[ $report_rc -ne 0 ]]; then
+  echo "run: report failed (exit $report_rc)" >&2
+  exit 1
 fi

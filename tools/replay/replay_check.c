@@ -12,6 +12,8 @@
 #include "hrc_crc.h"
 #include "hrc_lcmt_fw_telemetry.h"
 #include "hrc_lcmt_human_skeleton.h"
+#include "hrc_lcmt_input_verdict.h"
+#include "hrc_lcmt_record_status.h"
 #include "hrc_lcmt_run_manifest.h"
 #include "hrc_lcmt_sim_truth.h"
 #include "hrc_lcmt_task_command.h"
@@ -63,6 +65,10 @@ static int payload_ok(const char *channel, const void *data, int len)
         TRY_TYPE(hrc_lcmt_sim_truth, data, len);
     } else if (strcmp(channel, "RUN_MANIFEST") == 0) {
         TRY_TYPE(hrc_lcmt_run_manifest, data, len);
+    } else if (strcmp(channel, "FW_INPUT_VERDICT") == 0) {
+        TRY_TYPE(hrc_lcmt_input_verdict, data, len);
+    } else if (strcmp(channel, "RECORD_STATUS") == 0) {
+        TRY_TYPE(hrc_lcmt_record_status, data, len);
     }
     return 1; /* a channel of someone else's: nothing to check */
 }
@@ -130,7 +136,7 @@ int replay_reader_next(replay_reader_t *rd, lcm_eventlog_event_t **ev, int64_t *
         snprintf(buf, sizeof buf, "%" PRId64 " bytes of garbage before the next sync word (at offset %" PRId64 ")",
                  at - start, at);
         bad = buf;
-    } else if (rd->next_num >= 0 && e->eventnum != rd->next_num) {
+    } else if (rd->next_num >= 0 && e->eventnum < rd->next_num) {
         snprintf(buf, sizeof buf, "event number %" PRId64 ", expected %" PRId64, e->eventnum, rd->next_num);
         bad = buf;
     } else if (rd->next_num >= 0 && (e->timestamp < rd->last_ts - TS_BACK_US || e->timestamp > rd->last_ts + TS_JUMP_US)) {
@@ -153,6 +159,9 @@ int replay_reader_next(replay_reader_t *rd, lcm_eventlog_event_t **ev, int64_t *
         lcm_eventlog_free_event(e);
         return -1;
     }
+    /* a forward jump of the event number: whole events are missing (cut out of the file);
+     * the caller reports the log as incomplete */
+    rd->jump = (rd->next_num >= 0) ? e->eventnum - rd->next_num : 0;
     rd->next_off = end;
     rd->next_num = e->eventnum + 1;
     rd->last_ts = e->timestamp;

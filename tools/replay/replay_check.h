@@ -26,6 +26,7 @@ typedef struct {
     int64_t next_num;  /* its event number (-1 before the first) */
     int64_t last_ts;   /* [us] timestamp of the previous event */
     int crc_check;
+    int64_t jump;      /* event numbers skipped before the event just read (events cut out) */
 } replay_reader_t;
 
 void replay_reader_init(replay_reader_t *rd, lcm_eventlog_t *log, const char *path, int64_t file_size, int crc_check);

@@ -27,7 +27,7 @@ static const rf_field_t command_fields[] = {
 static const rf_field_t telemetry_fields[] = {
     TF(utime, RF_I64, 1), TF(tick, RF_I64, 1), TF(t, RF_F64, 1), TF(period, RF_F64, 1),
     TF(scenario, RF_I8, 1), TF(mode, RF_I8, 1), TF(mode_prev, RF_I8, 1), TF(cause, RF_I32, 1),
-    TF(task_enabled, RF_I8, 1), TF(speed_scale, RF_F64, 1), TF(posture_gain, RF_F64, 1),
+    TF(task_enabled, RF_I8, 1), TF(completed, RF_I8, 1), TF(speed_scale, RF_F64, 1), TF(posture_gain, RF_F64, 1),
     TF(human_ok, RF_I8, 1), TF(skeleton_seq, RF_I64, 1), TF(skeleton_age, RF_F64, 1),
     TF(d_raw, RF_F64, 1), TF(d_min, RF_F64, 1), TF(d_min_um, RF_I32, 1), TF(s_p, RF_F64, 1),
     TF(r_stop_eff, RF_F64, 1), TF(p_W_witness_robot, RF_F64, 3), TF(p_W_witness_human, RF_F64, 3),

@@ -1,14 +1,20 @@
-"""report: turn one run log into DIR/signals.csv, plots, summary tables and a report page.
+"""report: turn a run into DIR/signals.csv, plots, summary tables and a report page.
 
-    python -m report LOG --out DIR [--scenario FILE]
+    python -m report RUN_DIR                         a make-run directory: fw.lcmlog + run.lcmlog
+    python -m report LOG --out DIR [--truth BUS.lcmlog] [--scenario FILE]
 
-Writes DIR/signals.csv (one row per FW_TELEMETRY tick, §5.4.1 columns, SI units in the header),
-DIR/*.png, DIR/summary.json, DIR/report.md, DIR/report.html, DIR/manifest.json and
-DIR/SHA256SUMS (sha256sum -c format, every other file of the run directory, §5.4.2). Prints one
-line 'completed=yes|no|n/a t=... s stops=N d_min_true=... m' on stdout. The completion rule is
-in report/metrics.py (LSPB: s reached 1 and the last mode is TRACK/CAUTION). Without --scenario
-the thresholds and caps take the DESIGN defaults. Progress on stderr; a bad input ends with one
-line 'report: error: ...' and exit status 2.
+With RUN_DIR, the telemetry comes from the firmware's flight record RUN_DIR/fw.lcmlog, SIM_TRUTH
+from the bus log RUN_DIR/run.lcmlog (aligned by utime), the scenario from RUN_DIR/scenario.ini,
+and the report goes to RUN_DIR/report. Both logs are checked for completeness first
+(report/completeness.py): a gap in either is stated at the top of the report and in
+manifest.json, never silently computed over. Writes DIR/signals.csv (one row per FW_TELEMETRY
+tick, thesis §5.4.1 columns, SI units in the header), DIR/*.png, DIR/summary.json,
+DIR/report.md, DIR/report.html, DIR/manifest.json and DIR/SHA256SUMS (sha256sum -c format,
+thesis §5.4.2). Prints one line 'completed=yes|no|n/a t=... s stops=N d_min_true=... m
+lost=fw:N,bus:N' on stdout. The completion rule is in report/metrics.py (LSPB: s reached 1 and
+the last mode is TRACK/CAUTION). Without a scenario the thresholds and caps take the design
+defaults. Progress on stderr; a bad input ends with one line 'report: error: ...' and exit
+status 2; an incomplete firmware record gives exit status 3 after the report is written.
 """
 
 import argparse
@@ -17,7 +23,7 @@ import math
 import os
 import sys
 
-from . import load, metrics, page, plots, signals
+from . import completeness, load, metrics, page, plots, signals
 from .manifest import write_manifest, write_sums
 
 TOOL = "report"
@@ -26,11 +32,47 @@ TOOL = "report"
 def parser():
     p = argparse.ArgumentParser(prog=TOOL, description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split("\n\n", 2)[2])
-    p.add_argument("log", metavar="LOG", help="LCM log of the run (FW_TELEMETRY, SIM_TRUTH, ...)")
-    p.add_argument("--out", required=True, metavar="DIR", help="run directory to write (created)")
+    p.add_argument("log", metavar="RUN_DIR|LOG", help="make-run directory, or an LCM log with FW_TELEMETRY")
+    p.add_argument("--out", metavar="DIR", help="report directory to write (default RUN_DIR/report)")
+    p.add_argument("--truth", metavar="BUS_LOG", help="log with SIM_TRUTH when LOG is a flight record")
     p.add_argument("--scenario", metavar="FILE", help="scenario INI of the run (thresholds, caps, goal)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     return p
+
+
+def _inputs(a):
+    """(telemetry log, truth log, scenario, out dir) from the arguments."""
+    if os.path.isdir(a.log):
+        fw = os.path.join(a.log, "fw.lcmlog")
+        bus = os.path.join(a.log, "run.lcmlog")
+        if not os.path.exists(fw):
+            raise OSError(f"{a.log}: no fw.lcmlog (not a make-run directory)")
+        sc = a.scenario or (os.path.join(a.log, "scenario.ini") if os.path.exists(os.path.join(a.log, "scenario.ini"))
+                            else None)
+        return fw, (a.truth or (bus if os.path.exists(bus) else None)), sc, a.out or os.path.join(a.log, "report")
+    if not a.out:
+        raise ValueError("--out DIR is needed when LOG is a file")
+    return a.log, a.truth, a.scenario, a.out
+
+
+def _checks(tel_log, truth_log, say):
+    """Completeness of the logs: [(role, Completeness)]."""
+    out = []
+    is_record = False
+    import lcm
+    for i, ev in enumerate(lcm.EventLog(tel_log, "r")):
+        if ev.channel == "FW_INPUT_VERDICT":
+            is_record = True
+            break
+        if i > 2000:
+            break
+    c = completeness.check_record(tel_log) if is_record else completeness.check_bus(tel_log)
+    out.append(("fw" if is_record else "bus", c))
+    if truth_log and truth_log != tel_log:
+        out.append(("bus", completeness.check_bus(truth_log)))
+    for _, c in out:
+        say(c.line())
+    return out
 
 
 def _json_safe(v):
@@ -43,44 +85,56 @@ def _json_safe(v):
     return v
 
 
-def summary_line(s):
+def summary_line(s, checks=()):
     c = "n/a" if s["completed"] is None else ("yes" if s["completed"] else "no")
     t = s["t_complete_s"] if s["completed"] else s["t_end_s"]
     d = s["d_min_true_m"]
-    return f"completed={c} t={t:.3f} s stops={s['stops']} d_min_true={'n/a' if not math.isfinite(d) else f'{d:.4f}'} m"
+    line = f"completed={c} t={t:.3f} s stops={s['stops']} d_min_true={'n/a' if not math.isfinite(d) else f'{d:.4f}'} m"
+    if checks:
+        line += " lost=" + ",".join(f"{role}:{ch.lost}" for role, ch in checks)
+    return line
 
 
 def main(argv=None):
     a = parser().parse_args(argv)
     say = (lambda m: None) if a.quiet else (lambda m: sys.stderr.write(f"{TOOL}: {m}\n"))
-    sc = load.read_scenario(a.scenario)
-    say(f"reading {a.log}")
-    run = load.read_run(a.log)
+    tel_log, truth_log, scenario, out = _inputs(a)
+    sc = load.read_scenario(scenario)
+    checks = _checks(tel_log, truth_log, say)
+    say(f"reading {tel_log}" + (f" and {truth_log}" if truth_log else ""))
+    run = load.read_run(tel_log, truth_log)
     say(f"{len(run)} telemetry ticks, {run.truth_d.size} SIM_TRUTH steps")
-    os.makedirs(a.out, exist_ok=True)
+    os.makedirs(out, exist_ok=True)
     cfg = metrics.config(sc, run)
-    d_true, v_tcp = signals.write(os.path.join(a.out, "signals.csv"), run)
+    d_true, v_tcp = signals.write(os.path.join(out, "signals.csv"), run)
     say("wrote signals.csv")
-    made = plots.make_all(a.out, run, cfg, d_true, v_tcp)
+    made = plots.make_all(out, run, cfg, d_true, v_tcp)
     say(f"wrote {len(made)} plots")
     s = metrics.summarize(run, cfg)
-    with open(os.path.join(a.out, "summary.json"), "w", encoding="utf-8") as f:
+    s["records"] = {role: c.as_dict() for role, c in checks}
+    with open(os.path.join(out, "summary.json"), "w", encoding="utf-8") as f:
         json.dump(_json_safe(s), f, indent=1, allow_nan=False)
     tabs = page.tables(s)
-    title = f"Run report: {os.path.basename(a.log)}"
+    title = f"Run report: {os.path.basename(os.path.dirname(os.path.abspath(tel_log)))}"
     if sc.get("scenario.name"):
         title += f" ({sc['scenario.name']})"
-    notes = [f"Log {a.log}; scenario {a.scenario or '(none: DESIGN defaults)'}; {len(run)} ticks of "
-             f"{s['period_s']:g} s.", "Completion: " + metrics.__doc__.split("\n\n")[1].replace("\n", " ")]
-    with open(os.path.join(a.out, "report.md"), "w", encoding="utf-8") as f:
+    record_notes = [("Record complete: " if (c.lost == 0 and c.finished) else "RECORD INCOMPLETE: ") + c.line()
+                    for _, c in checks]
+    notes = record_notes + [
+        f"Telemetry from {tel_log}; SIM_TRUTH from {truth_log or tel_log}; scenario "
+        f"{scenario or '(none: design defaults)'}; {len(run)} ticks of {s['period_s']:g} s.",
+        "Completion: " + metrics.__doc__.split("\n\n")[1].replace("\n", " ")]
+    with open(os.path.join(out, "report.md"), "w", encoding="utf-8") as f:
         f.write(page.markdown(title, tabs, made, notes))
-    with open(os.path.join(a.out, "report.html"), "w", encoding="utf-8") as f:
+    with open(os.path.join(out, "report.html"), "w", encoding="utf-8") as f:
         f.write(page.html_page(title, tabs, made, notes))
-    write_manifest(os.path.join(a.out, "manifest.json"), a.log, a.scenario, run, s, cfg)
-    write_sums(a.out)
-    say(f"wrote {a.out}/report.html")
-    print(summary_line(s))
-    return 0
+    write_manifest(os.path.join(out, "manifest.json"), tel_log, scenario, run, s, cfg,
+                   records={role: c.as_dict() for role, c in checks}, truth_log=truth_log)
+    write_sums(out)
+    say(f"wrote {out}/report.html")
+    print(summary_line(s, checks))
+    fw_incomplete = any(role == "fw" and (c.lost or not c.finished) for role, c in checks)
+    return 3 if fw_incomplete else 0
 
 
 def run_tool(argv):

@@ -9,7 +9,7 @@ MODE_TRACK, MODE_CAUTION, MODE_HOLD, MODE_RECOVERY = 1, 2, 3, 4
 
 # Telemetry fields kept (scalars); vectors are handled by VECTORS.
 SCALARS = ("utime", "tick", "t", "period", "scenario", "mode", "task_enabled", "speed_scale", "posture_gain",
-           "human_ok", "d_raw", "d_min", "s_p", "r_stop_eff", "v_r", "s", "sdot", "e_pos", "sigma_min", "kappa",
+           "human_ok", "completed", "d_raw", "d_min", "s_p", "r_stop_eff", "v_r", "s", "sdot", "e_pos", "sigma_min", "kappa",
            "manipulability", "joint_margin", "damping_lambda", "gamma", "leak_pre", "leak_post", "rank",
            "saturation_flags", "monitor_flags", "compute_cycles", "budget_cycles", "overrun_count", "status")
 VECTORS = ("p_W_tcp", "p_W_ref", "q", "dq", "dq_cmd", "q_cmd", "twist_B_cmd")
@@ -29,36 +29,49 @@ class Run:
         return len(self.tel.get("t", ()))
 
 
-def read_run(path):
+def _open(path):
     import lcm
-    from hrc import lcmt_fw_telemetry, lcmt_sim_truth
-
     try:
-        log = lcm.EventLog(path, "r")
+        return lcm.EventLog(path, "r")
     except (IOError, OSError) as e:
         raise OSError(f"{path}: cannot open LCM log ({e})")
+
+
+def read_run(path, truth_path=None):
+    """Telemetry from `path` (the firmware's record, or a bus log), SIM_TRUTH from `truth_path`
+    (the bus log; default: the same file). The two are aligned by utime (simulation time)."""
+    from hrc import lcmt_fw_telemetry, lcmt_sim_truth
+
     rows = {k: [] for k in SCALARS + VECTORS}
     tu, td = [], []
     run = Run()
     fp_tel = lcmt_fw_telemetry._get_packed_fingerprint()
     fp_truth = lcmt_sim_truth._get_packed_fingerprint()
-    try:
-        for ev in log:
-            run.counts[ev.channel] = run.counts.get(ev.channel, 0) + 1
-            if ev.channel == "FW_TELEMETRY" and ev.data[:8] == fp_tel:
-                m = lcmt_fw_telemetry.decode(ev.data)
-                for k in SCALARS:
-                    rows[k].append(getattr(m, k))
-                for k in VECTORS:
-                    rows[k].append(list(getattr(m, k)))
-            elif ev.channel == "SIM_TRUTH" and ev.data[:8] == fp_truth:
-                m = lcmt_sim_truth.decode(ev.data)
-                tu.append(m.utime)
-                td.append(m.min_distance if (m.human_present and m.min_distance < 0.5 * m.DIST_NONE) else math.nan)
-    except (IOError, OSError, ValueError) as e:
-        raise ValueError(f"{path}: unreadable log after {sum(run.counts.values())} events ({e})")
-    finally:
-        log.close()
+    paths = [path] if truth_path in (None, path) else [path, truth_path]
+    for i, p in enumerate(paths):
+        want_tel = i == 0
+        want_truth = (len(paths) == 1) or i == 1
+        log = _open(p)
+        n = 0
+        try:
+            for ev in log:
+                n += 1
+                if i == 0:
+                    run.counts[ev.channel] = run.counts.get(ev.channel, 0) + 1
+                if want_tel and ev.channel == "FW_TELEMETRY" and ev.data[:8] == fp_tel:
+                    m = lcmt_fw_telemetry.decode(ev.data)
+                    for k in SCALARS:
+                        rows[k].append(getattr(m, k))
+                    for k in VECTORS:
+                        rows[k].append(list(getattr(m, k)))
+                elif want_truth and ev.channel == "SIM_TRUTH" and ev.data[:8] == fp_truth:
+                    m = lcmt_sim_truth.decode(ev.data)
+                    tu.append(m.utime)
+                    td.append(m.min_distance if (m.human_present and m.min_distance < 0.5 * m.DIST_NONE) else math.nan)
+        except (IOError, OSError, ValueError) as e:
+            raise ValueError(f"{p}: unreadable log after {n} events ({e})")
+        finally:
+            log.close()
     if not rows["t"]:
         raise ValueError(f"{path}: no FW_TELEMETRY messages")
     for k in SCALARS:
@@ -66,8 +79,9 @@ def read_run(path):
         run.tel[k] = np.asarray(rows[k], dtype=dtype)
     for k in VECTORS:
         run.tel[k] = np.asarray(rows[k], dtype=np.float64)
-    run.truth_utime = np.asarray(tu, dtype=np.int64)
-    run.truth_d = np.asarray(td, dtype=np.float64)
+    order = np.argsort(np.asarray(tu, dtype=np.int64), kind="stable")
+    run.truth_utime = np.asarray(tu, dtype=np.int64)[order]
+    run.truth_d = np.asarray(td, dtype=np.float64)[order]
     return run
 
 

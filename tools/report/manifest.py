@@ -25,13 +25,16 @@ def _git(args):
         return None
 
 
-def write_manifest(path, log, scenario, run, s, cfg):
+def write_manifest(path, log, scenario, run, s, cfg, records=None, truth_log=None):
     tel = run.tel
     m = {
         "tool": "report",
         "created_utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "log": {"path": os.path.abspath(log), "bytes": os.path.getsize(log), "sha256": sha256(log),
                 "channels": run.counts},
+        "truth_log": ({"path": os.path.abspath(truth_log), "bytes": os.path.getsize(truth_log),
+                       "sha256": sha256(truth_log)} if truth_log else None),
+        "records": records or {},
         "scenario": ({"path": os.path.abspath(scenario), "sha256": sha256(scenario)} if scenario else None),
         "scenario_id": int(tel["scenario"][0]) if len(run) else None,
         "ticks": len(run), "period_s": s["period_s"],

@@ -1,5 +1,5 @@
 /* scenario.c - the scenario file schema and its loader (see scenario.h). */
-#define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700
 #include "scenario.h"
 
 #include <stddef.h>
@@ -216,6 +216,57 @@ int fw_scenario_parse(const char *name, const char *text, fw_real period_overrid
     return rc;
 }
 
+static int readable(const char *p)
+{
+    FILE *f = fopen(p, "rb");
+    if (f != NULL) {
+        fclose(f);
+    }
+    return f != NULL;
+}
+
+/* A relative trace path resolves against the scenario file's directory, then against each of
+ * its parent directories in turn (the repository root for data/scenarios/x.ini naming
+ * data/traces/y.csv), never against the caller's working directory. The first existing file
+ * wins; none existing is an error naming what was tried. Absolute paths are kept. */
+static int resolve_trace(const char *scenario_path, fw_scenario_t *s, char err[CFG_ERR_LEN])
+{
+    if (s->human != SCENARIO_HUMAN_TRACE || strcmp(s->trace, "none") == 0 || s->trace[0] == '/') {
+        return 0;
+    }
+    char dir[SCENARIO_PATH_LEN * 2];
+    char *real = realpath(scenario_path, NULL);
+    snprintf(dir, sizeof dir, "%s", (real != NULL) ? real : scenario_path);
+    free(real);
+    char *slash = strrchr(dir, '/');
+    if (slash == NULL) {
+        snprintf(dir, sizeof dir, ".");
+    } else {
+        *slash = '\0';
+    }
+    for (int up = 0; up < 16; up++) { /* bounded: a path has fewer components than this */
+        char cand[SCENARIO_PATH_LEN * 3];
+        snprintf(cand, sizeof cand, "%s/%s", (dir[0] != '\0') ? dir : "", s->trace);
+        if (readable(cand)) {
+            if (strlen(cand) >= sizeof s->trace) {
+                snprintf(err, CFG_ERR_LEN, "%.200s: human.trace resolves to a path longer than %u bytes", scenario_path,
+                         SCENARIO_PATH_LEN - 1u);
+                return -1;
+            }
+            snprintf(s->trace, sizeof s->trace, "%s", cand);
+            return 0;
+        }
+        slash = strrchr(dir, '/');
+        if (slash == NULL || dir[0] == '\0') {
+            break;
+        }
+        *slash = '\0';
+    }
+    snprintf(err, CFG_ERR_LEN, "%.200s: human.trace %.100s: no such file next to the scenario or in a parent directory",
+             scenario_path, s->trace);
+    return -1;
+}
+
 int fw_scenario_load(const char *path, fw_real period_override_s, fw_scenario_t *out, char err[CFG_ERR_LEN])
 {
     FILE *f = fopen(path, "rb");
@@ -237,7 +288,10 @@ int fw_scenario_load(const char *path, fw_real period_override_s, fw_scenario_t 
         return -1;
     }
     fclose(mem);
-    const int rc = fw_scenario_parse(path, text, period_override_s, out, err);
+    int rc = fw_scenario_parse(path, text, period_override_s, out, err);
     free(text);
+    if (rc == 0) {
+        rc = resolve_trace(path, out, err);
+    }
     return rc;
 }

@@ -30,7 +30,8 @@ typedef struct {
     uint32_t seed;                       /* RNG seed of randomised elements (jitter, dropouts) */
     fw_real q0[FW_CTRL_NJ];              /* initial joint configuration [rad] */
     int32_t human;                       /* scenario_human_t */
-    char trace[SCENARIO_PATH_LEN];       /* trace file (human = trace), relative to the cwd */
+    char trace[SCENARIO_PATH_LEN];       /* trace file (human = trace); fw_scenario_load resolves a relative
+                                            path against the scenario's directory and its parents */
     fw_real trace_phase_s;               /* phase offset of the trace [s] (§2.7.1) */
     fw_real sensor_yaw_deg;              /* skeleton source frame S: yaw about z_W [deg] */
     fw_real sensor_p_W[3];               /* and origin [m, W]; 0/0 = traces already in W */

@@ -1,19 +1,29 @@
 /*
  * fw_host - the firmware as an LCM process: the controller between a robot (or hostsim) and
- * the bus, exactly as it would drive a real Panda through drake-franka-driver (issue 7).
+ * the bus, exactly as it would drive a real Panda through drake-franka-driver.
  *
- *   fw_host --scenario FILE [--period S] [--lcm-url URL] [--skeleton-source N]
- *           [--status-timeout S] [--idle-exit S] [--startup-timeout S] [--hal virtual|real] [--quiet]
+ *   fw_host --scenario FILE [--record FILE] [options]      (fw_host --help lists them)
  *
  * Subscribes PANDA_STATUS, HUMAN_SKELETON and TASK_COMMAND; publishes PANDA_COMMAND and
- * FW_TELEMETRY once per PANDA_STATUS (lockstep: the command carries the status' utime). If
- * PANDA_STATUS stops for --status-timeout, it keeps ticking on its own at the control period
- * with robot_fresh = false: the command decelerates to a hold and the controller faults after
- * its robot timeout. It exits cleanly on SIGINT/SIGTERM, or --idle-exit seconds after the last
- * status (the scenario ended). --hal virtual (default) makes runs bit-reproducible; --hal real
- * measures compute time with CLOCK_MONOTONIC so the overrun policy acts on real overruns.
+ * FW_TELEMETRY once per PANDA_STATUS (lockstep: the command carries the status' utime), and
+ * RUN_MANIFEST once at start. If PANDA_STATUS stops for --status-timeout, it keeps ticking on
+ * its own at the control period with robot_fresh = false: the command decelerates to a hold
+ * and the controller faults after its robot timeout. It exits on SIGINT/SIGTERM, or
+ * --idle-exit seconds after the last status (the scenario ended).
+ *
+ * The flight record (--record FILE, fwh_record.h): every input received, accepted or not, with
+ * its verdict, and every output sent, through a preallocated ring and a writer thread; the tick
+ * never waits for the disk. A drop is counted, recorded, and makes the exit status 3.
+ *
+ * --hal virtual (default) makes runs bit-reproducible; --hal real measures compute time with
+ * CLOCK_MONOTONIC so the overrun policy acts on real overruns, and runs the tick thread under
+ * SCHED_FIFO with memory locked (--rt-priority, --cpu; fwh_rt.h).
+ *
+ * Exit status: 0 clean, 1 no PANDA_STATUS within --startup-timeout or the LCM bus failed,
+ * 2 usage or scenario error, 3 the flight record is incomplete (drops or write errors).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <getopt.h>
 #include <lcm/lcm.h>
 #include <signal.h>
 #include <stdio.h>
@@ -23,6 +33,10 @@
 
 #include "fwh_core.h"
 #include "fwh_hal.h"
+#include "fwh_manifest.h"
+#include "fwh_record.h"
+#include "fwh_rt.h"
+#include "hrc_channels.h"
 
 static volatile sig_atomic_t g_stop = 0;
 
@@ -33,9 +47,18 @@ static void on_signal(int sig)
 }
 
 typedef struct {
+    const char *scenario, *url, *record, *run_id, *git_commit, *hal;
+    double period, status_timeout, idle_exit, startup_timeout, skel_source;
+    long record_ring, record_stall_ms;
+    int rt_priority, cpu, quiet;
+} opts_t;
+
+typedef struct {
     fwh_t h;
     lcm_t *lcm;
     fwh_out_t out;
+    fwh_record_t rec;
+    bool recording;
     double last_status_wall; /* [s] monotonic */
     int started;
 } app_t;
@@ -47,13 +70,41 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The record: the input as received (raw bytes), then its verdict. Returns the input's seq. */
+static int64_t record_input(app_t *a, fwh_rec_channel_t ch, const void *data, int len)
+{
+    if (!a->recording) {
+        return -1;
+    }
+    const int64_t seq = fwh_record_next_seq(&a->rec);
+    (void)fwh_record_put(&a->rec, ch, a->h.now_us, data, len);
+    return seq;
+}
+
+static void record_verdict(app_t *a, int64_t input_seq)
+{
+    if (!a->recording) {
+        return;
+    }
+    uint8_t buf[128];
+    const int64_t seq = fwh_record_next_seq(&a->rec);
+    const int n = fwh_encode_verdict(&a->h, seq, (input_seq >= 0) ? input_seq : seq, buf, (int)sizeof buf);
+    (void)fwh_record_put(&a->rec, FWH_REC_INPUT_VERDICT, a->h.now_us, buf, n);
+}
+
+/* A tick's outputs: on the bus first (latency), then into the record. */
 static void publish(app_t *a)
 {
-    if (a->out.command_len > 0) {
-        lcm_publish(a->lcm, "PANDA_COMMAND", a->out.command, (unsigned)a->out.command_len);
+    const fwh_out_t *o = &a->out;
+    if (o->command_len > 0) {
+        lcm_publish(a->lcm, HRC_CHANNEL_PANDA_COMMAND, o->command, (unsigned)o->command_len);
     }
-    if (a->out.telemetry_len > 0) {
-        lcm_publish(a->lcm, "FW_TELEMETRY", a->out.telemetry, (unsigned)a->out.telemetry_len);
+    if (o->telemetry_len > 0) {
+        lcm_publish(a->lcm, HRC_CHANNEL_FW_TELEMETRY, o->telemetry, (unsigned)o->telemetry_len);
+    }
+    if (a->recording) {
+        (void)fwh_record_put(&a->rec, FWH_REC_PANDA_COMMAND, a->h.now_us, o->command, o->command_len);
+        (void)fwh_record_put(&a->rec, FWH_REC_FW_TELEMETRY, a->h.now_us, o->telemetry, o->telemetry_len);
     }
 }
 
@@ -61,7 +112,10 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *use
 {
     (void)channel;
     app_t *a = user;
-    if (fwh_on_status(&a->h, rbuf->data, rbuf->data_size, &a->out)) {
+    const int64_t in_seq = record_input(a, FWH_REC_PANDA_STATUS, rbuf->data, (int)rbuf->data_size);
+    const fwh_reason_t r = fwh_on_status(&a->h, rbuf->data, rbuf->data_size, &a->out);
+    record_verdict(a, in_seq);
+    if (r == FWH_REASON_ACCEPTED) {
         publish(a);
         a->started = 1;
         a->last_status_wall = now_s();
@@ -72,94 +126,233 @@ static void on_skeleton(const lcm_recv_buf_t *rbuf, const char *channel, void *u
 {
     (void)channel;
     app_t *a = user;
+    const int64_t in_seq = record_input(a, FWH_REC_HUMAN_SKELETON, rbuf->data, (int)rbuf->data_size);
     (void)fwh_on_skeleton(&a->h, rbuf->data, rbuf->data_size);
+    record_verdict(a, in_seq);
 }
 
 static void on_task(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     (void)channel;
     app_t *a = user;
+    const int64_t in_seq = record_input(a, FWH_REC_TASK_COMMAND, rbuf->data, (int)rbuf->data_size);
     (void)fwh_on_task(&a->h, rbuf->data, rbuf->data_size);
+    record_verdict(a, in_seq);
 }
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: fw_host --scenario FILE [--period S] [--lcm-url URL] [--skeleton-source N]\n"
-               "               [--status-timeout S] [--idle-exit S] [--startup-timeout S] [--hal virtual|real] [--quiet]\n");
+    fprintf(f,
+            "usage: fw_host --scenario FILE [options]\n"
+            "\n"
+            "  --scenario FILE        scenario INI (data/scenarios/*.ini)\n"
+            "  --record FILE          write the flight record (LCM event log) to FILE\n"
+            "  --record-ring BYTES    record ring size, a power of two (default %u)\n"
+            "  --run-id ID            run id for the manifest (make run sets it)\n"
+            "  --git-commit SHA       source commit for the manifest (\"-dirty\" suffix: local changes)\n"
+            "  --period S             control period override [s] (default: the scenario's)\n"
+            "  --lcm-url URL          LCM URL (default: liblcm's)\n"
+            "  --skeleton-source N    expected hrc.lcmt_human_skeleton source_id (default 1)\n"
+            "  --status-timeout S     tick on the own clock after S without PANDA_STATUS (default 0.02)\n"
+            "  --idle-exit S          exit S after the last PANDA_STATUS (default 2)\n"
+            "  --startup-timeout S    exit 1 if no PANDA_STATUS within S (default 60)\n"
+            "  --hal virtual|real     cycle counter of the overrun check (default virtual)\n"
+            "  --rt-priority N        SCHED_FIFO priority of the tick thread, 0 = off\n"
+            "                         (default 80 with --hal real, else 0); memory is locked too\n"
+            "  --cpu N                pin the tick thread to CPU N\n"
+            "  --quiet                no counts at exit\n"
+            "\n"
+            "Exit status: 0 clean, 1 no robot or bus failure, 2 usage or scenario error,\n"
+            "3 flight record incomplete (drops or write errors).\n",
+            FWH_RECORD_RING_DEFAULT);
 }
 
 static int num_arg(const char *name, const char *v, double *out)
 {
     char *end = NULL;
     const double x = (v != NULL) ? strtod(v, &end) : 0.0;
-    if (v == NULL || end == v || *end != '\0' || !(x >= 0.0)) {
-        fprintf(stderr, "fw_host: %s needs a non-negative number\n", name);
+    if (v == NULL || end == v || *end != '\0' || !(x >= 0.0) || !(x < 1e12)) {
+        fprintf(stderr, "fw_host: --%s needs a non-negative number, not \"%s\"\n", name, v ? v : "");
         return -1;
     }
     *out = x;
     return 0;
 }
 
+static int parse(int argc, char **argv, opts_t *o)
+{
+    static const struct option LONG[] = {
+        {"help", no_argument, NULL, 'h'},           {"quiet", no_argument, NULL, 'q'},
+        {"scenario", required_argument, NULL, 's'}, {"lcm-url", required_argument, NULL, 'u'},
+        {"hal", required_argument, NULL, 'H'},      {"period", required_argument, NULL, 'p'},
+        {"status-timeout", required_argument, NULL, 't'}, {"idle-exit", required_argument, NULL, 'i'},
+        {"startup-timeout", required_argument, NULL, 'T'}, {"skeleton-source", required_argument, NULL, 'k'},
+        {"record", required_argument, NULL, 'r'},   {"record-ring", required_argument, NULL, 'R'},
+        {"record-stall-ms", required_argument, NULL, 'S'}, {"run-id", required_argument, NULL, 'I'},
+        {"git-commit", required_argument, NULL, 'g'}, {"rt-priority", required_argument, NULL, 'P'},
+        {"cpu", required_argument, NULL, 'c'},      {NULL, 0, NULL, 0},
+    };
+    memset(o, 0, sizeof *o);
+    o->status_timeout = 0.02;
+    o->idle_exit = 2.0;
+    o->startup_timeout = 60.0;
+    o->skel_source = 1.0;
+    o->record_ring = (long)FWH_RECORD_RING_DEFAULT;
+    o->run_id = "";
+    o->git_commit = "unknown";
+    o->hal = "virtual";
+    o->rt_priority = -1; /* default depends on --hal */
+    o->cpu = -1;
+    opterr = 0;
+    int c;
+    double x = 0.0;
+    int li = -1;
+    while ((c = getopt_long(argc, argv, "", LONG, &li)) != -1) {
+        const char *name = (li >= 0) ? LONG[li].name : "";
+        li = -1;
+        int rc = 0;
+        switch (c) {
+        case 'h': usage(stdout); exit(0);
+        case 'q': o->quiet = 1; break;
+        case 's': o->scenario = optarg; break;
+        case 'u': o->url = optarg; break;
+        case 'r': o->record = optarg; break;
+        case 'I': o->run_id = optarg; break;
+        case 'g': o->git_commit = optarg; break;
+        case 'H':
+            o->hal = optarg;
+            rc = fwh_hal_select(optarg);
+            if (rc != 0) {
+                fprintf(stderr, "fw_host: --hal is virtual or real, not \"%s\"\n", optarg);
+            }
+            break;
+        case 'p': rc = num_arg(name, optarg, &o->period); break;
+        case 't': rc = num_arg(name, optarg, &o->status_timeout); break;
+        case 'i': rc = num_arg(name, optarg, &o->idle_exit); break;
+        case 'T': rc = num_arg(name, optarg, &o->startup_timeout); break;
+        case 'k': rc = num_arg(name, optarg, &o->skel_source); break;
+        case 'R': rc = num_arg(name, optarg, &x); o->record_ring = (long)x; break;
+        case 'S': rc = num_arg(name, optarg, &x); o->record_stall_ms = (long)x; break;
+        case 'P':
+            rc = num_arg(name, optarg, &x);
+            o->rt_priority = (int)x;
+            if (rc == 0 && x > 99.0) {
+                fprintf(stderr, "fw_host: --rt-priority is 0 (off) or 1..99\n");
+                rc = -1;
+            }
+            break;
+        case 'c': rc = num_arg(name, optarg, &x); o->cpu = (int)x; break;
+        default:
+            fprintf(stderr, "fw_host: unknown option or missing value: \"%s\"\n", argv[optind - 1]);
+            rc = -1;
+            break;
+        }
+        if (rc != 0) {
+            usage(stderr);
+            return -1;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "fw_host: unexpected argument \"%s\"\n", argv[optind]);
+        usage(stderr);
+        return -1;
+    }
+    if (o->scenario == NULL) {
+        fprintf(stderr, "fw_host: --scenario FILE is required\n");
+        usage(stderr);
+        return -1;
+    }
+    if (o->rt_priority < 0) {
+        o->rt_priority = (strcmp(o->hal, "real") == 0) ? 80 : 0;
+    }
+    return 0;
+}
+
 static void print_counts(const app_t *a)
 {
-    const fwh_counts_t *s = &a->h.skel;
-    fprintf(stderr, "fw_host: ticks %u (without status %u), status accepted %u rejected %u; skeleton accepted %u, "
-                    "rejected crc %u malformed %u foreign %u repeated %u reordered %u late %u; task accepted %u\n",
-            a->h.ctrl.tick, a->h.ticks_without_status, a->h.status_accepted, a->h.status_rejected, s->accepted, s->crc,
-            s->malformed, s->foreign, s->repeated, s->reordered, s->late, a->h.task.accepted);
+    const fwh_t *h = &a->h;
+    fprintf(stderr, "fw_host: ticks %u (without status %u), status accepted %u rejected %u; skeleton accepted %u, rejected",
+            h->ctrl.tick, fwh_count(h, FWH_INPUT_OWN_TICK, FWH_REASON_ACCEPTED),
+            fwh_count(h, FWH_INPUT_STATUS, FWH_REASON_ACCEPTED), fwh_rejected(h, FWH_INPUT_STATUS),
+            fwh_count(h, FWH_INPUT_SKELETON, FWH_REASON_ACCEPTED));
+    for (unsigned r = 1u; r < FWH_REASON_COUNT; r++) {
+        fprintf(stderr, " %s %u", fwh_reason_name((fwh_reason_t)r), fwh_count(h, FWH_INPUT_SKELETON, (fwh_reason_t)r));
+    }
+    fprintf(stderr, "; task accepted %u rejected %u\n", fwh_count(h, FWH_INPUT_TASK, FWH_REASON_ACCEPTED),
+            fwh_rejected(h, FWH_INPUT_TASK));
+}
+
+/* Manifest: on the bus once, and the record's first event. */
+static int start_record(app_t *a, const opts_t *o, const fw_scenario_t *sc, int argc, char **argv)
+{
+    const size_t n_commit = strlen(o->git_commit);
+    const int dirty = (n_commit > 6u) && (strcmp(o->git_commit + n_commit - 6u, "-dirty") == 0);
+    const fwh_manifest_in_t mi = {o->run_id, o->git_commit, dirty, o->scenario, sc, (int32_t)o->skel_source, 2,
+                                  o->hal, argc, argv};
+    uint8_t *man = NULL;
+    const char *why = NULL;
+    const int n = fwh_manifest_encode(&mi, &man, &why);
+    if (n < 0) {
+        fprintf(stderr, "fw_host: %s\n", why);
+        return -1;
+    }
+    lcm_publish(a->lcm, HRC_CHANNEL_RUN_MANIFEST, man, (unsigned)n);
+    int rc = 0;
+    if (o->record != NULL) {
+        if (fwh_record_open(&a->rec, o->record, (size_t)o->record_ring, man, n, (int)o->record_stall_ms, &why) != 0) {
+            fprintf(stderr, "fw_host: %s: %s\n", o->record, why);
+            rc = -1;
+        } else {
+            a->recording = true;
+        }
+    } else if (!o->quiet) {
+        fprintf(stderr, "fw_host: warning: no flight record (--record FILE)\n");
+    }
+    free(man);
+    return rc;
+}
+
+static int run(app_t *a, const opts_t *o, int64_t dt_us, double dt_s)
+{
+    const double t0 = now_s();
+    double next_own_tick = 0.0;
+    while (!g_stop) {
+        if (lcm_handle_timeout(a->lcm, 1) < 0 && !g_stop) { /* a signal interrupts it: not a failure */
+            fprintf(stderr, "fw_host: LCM receive failed\n");
+            return 1;
+        }
+        const double now = now_s();
+        if (!a->started) {
+            if (now - t0 > o->startup_timeout) {
+                fprintf(stderr, "fw_host: no PANDA_STATUS within %.1f s\n", o->startup_timeout);
+                return 1;
+            }
+            continue;
+        }
+        const double gap = now - a->last_status_wall;
+        if (gap > o->idle_exit) {
+            break; /* the simulator (scenario) ended */
+        }
+        if (gap > o->status_timeout && now >= next_own_tick) {
+            /* no robot state: tick on our own clock so the command becomes a hold */
+            fwh_tick_without_status(&a->h, a->h.now_us + dt_us, &a->out);
+            record_verdict(a, -1);
+            publish(a);
+            next_own_tick = now + dt_s;
+        }
+    }
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
-    const char *scenario = NULL, *url = NULL;
-    double period = 0.0, status_timeout = 0.02, idle_exit = 2.0, startup_timeout = 60.0, skel_source = 1.0;
-    int quiet = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-        int rc = 0;
-        if (strcmp(argv[i], "--help") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (strcmp(argv[i], "--quiet") == 0) {
-            quiet = 1;
-            continue;
-        } else if (strcmp(argv[i], "--scenario") == 0 && v != NULL) {
-            scenario = v;
-        } else if (strcmp(argv[i], "--lcm-url") == 0 && v != NULL) {
-            url = v;
-        } else if (strcmp(argv[i], "--hal") == 0 && v != NULL) {
-            rc = fwh_hal_select(v);
-            if (rc != 0) {
-                fprintf(stderr, "fw_host: --hal is virtual or real, not \"%s\"\n", v);
-            }
-        } else if (strcmp(argv[i], "--period") == 0) {
-            rc = num_arg(argv[i], v, &period);
-        } else if (strcmp(argv[i], "--status-timeout") == 0) {
-            rc = num_arg(argv[i], v, &status_timeout);
-        } else if (strcmp(argv[i], "--idle-exit") == 0) {
-            rc = num_arg(argv[i], v, &idle_exit);
-        } else if (strcmp(argv[i], "--startup-timeout") == 0) {
-            rc = num_arg(argv[i], v, &startup_timeout);
-        } else if (strcmp(argv[i], "--skeleton-source") == 0) {
-            rc = num_arg(argv[i], v, &skel_source);
-        } else {
-            fprintf(stderr, "fw_host: unknown or incomplete option \"%s\"\n", argv[i]);
-            rc = -1;
-        }
-        if (rc != 0) {
-            usage(stderr);
-            return 2;
-        }
-        i++;
-    }
-    if (scenario == NULL) {
-        fprintf(stderr, "fw_host: --scenario FILE is required\n");
-        usage(stderr);
+    opts_t o;
+    if (parse(argc, argv, &o) != 0) {
         return 2;
     }
     static fw_scenario_t sc;
     char err[CFG_ERR_LEN];
-    if (fw_scenario_load(scenario, (fw_real)period, &sc, err) != 0) {
+    if (fw_scenario_load(o.scenario, (fw_real)o.period, &sc, err) != 0) {
         fprintf(stderr, "fw_host: %s\n", err);
         return 2;
     }
@@ -167,48 +360,46 @@ int main(int argc, char **argv)
     sc.ctrl.safety.human.T_W_S = fw_tf_identity();
     static app_t a;
     const char *why = NULL;
-    if (fwh_init(&a.h, &sc, (int32_t)skel_source, 2, &why) != 0) {
-        fprintf(stderr, "fw_host: %s: %s\n", scenario, why ? why : "controller refused the scenario");
+    if (fwh_init(&a.h, &sc, (int32_t)o.skel_source, 2, &why) != 0) {
+        fprintf(stderr, "fw_host: %s: %s\n", o.scenario, why ? why : "controller refused the scenario");
         return 2;
     }
-    a.lcm = lcm_create(url);
+    a.lcm = lcm_create(o.url);
     if (a.lcm == NULL) {
-        fprintf(stderr, "fw_host: cannot open LCM (%s)\n", url ? url : "default URL");
+        fprintf(stderr, "fw_host: cannot open LCM (%s)\n", o.url ? o.url : "default URL");
+        return 1;
+    }
+    if (start_record(&a, &o, &sc, argc, argv) != 0) {
+        lcm_destroy(a.lcm);
         return 2;
     }
-    lcm_subscribe(a.lcm, "PANDA_STATUS", on_status, &a);
-    lcm_subscribe(a.lcm, "HUMAN_SKELETON", on_skeleton, &a);
-    lcm_subscribe(a.lcm, "TASK_COMMAND", on_task, &a);
+    /* after the writer thread exists, so only the tick thread gets the real-time policy */
+    if (o.rt_priority > 0 || o.cpu >= 0) {
+        const fwh_rt_cfg_t rt = {o.rt_priority, o.cpu, o.rt_priority > 0};
+        fwh_rt_state_t st;
+        fwh_rt_apply(&rt, &st, stderr);
+    }
+    lcm_subscribe(a.lcm, HRC_CHANNEL_PANDA_STATUS, on_status, &a);
+    lcm_subscribe(a.lcm, HRC_CHANNEL_HUMAN_SKELETON, on_skeleton, &a);
+    lcm_subscribe(a.lcm, HRC_CHANNEL_TASK_COMMAND, on_task, &a);
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    const double t0 = now_s();
     const int64_t dt_us = (int64_t)((double)sc.ctrl.dt * 1e6 + 0.5);
-    double next_own_tick = 0.0;
-    int rc = 0;
-    while (!g_stop) {
-        (void)lcm_handle_timeout(a.lcm, 1);
-        const double now = now_s();
-        if (!a.started) {
-            if (now - t0 > startup_timeout) {
-                fprintf(stderr, "fw_host: no PANDA_STATUS within %.1f s\n", startup_timeout);
-                rc = 1;
-                break;
-            }
-            continue;
-        }
-        const double gap = now - a.last_status_wall;
-        if (gap > idle_exit) {
-            break; /* the simulator (scenario) ended */
-        }
-        if (gap > status_timeout && now >= next_own_tick) {
-            /* no robot state: tick on our own clock so the command becomes a hold */
-            fwh_tick_without_status(&a.h, a.h.now_us + dt_us, &a.out);
-            publish(&a);
-            next_own_tick = now + (double)sc.ctrl.dt;
-        }
-    }
-    if (!quiet) {
+    int rc = run(&a, &o, dt_us, (double)sc.ctrl.dt);
+    if (!o.quiet) {
         print_counts(&a);
+    }
+    if (a.recording) {
+        fwh_record_stats_t st;
+        const int rrc = fwh_record_close(&a.rec, &st);
+        fprintf(stderr,
+                "fw_host: record %s: %lld events offered, %lld written, %lld dropped, ring high water %llu of %ld bytes%s\n",
+                o.record, (long long)st.offered, (long long)st.written, (long long)st.dropped,
+                (unsigned long long)st.ring_high_water, o.record_ring, st.write_error ? ", WRITE ERROR" : "");
+        if (rrc != 0) {
+            fprintf(stderr, "fw_host: the flight record is incomplete\n");
+            rc = (rc != 0) ? rc : 3;
+        }
     }
     lcm_destroy(a.lcm);
     return rc;

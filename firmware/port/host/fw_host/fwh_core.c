@@ -11,6 +11,31 @@
 #include "hrc_lcmt_human_skeleton.h"
 #include "hrc_lcmt_task_command.h"
 
+#include "hrc_lcmt_input_verdict.h"
+
+/* The reason values are the wire's. */
+#define FWH_REASON_WIRE_CHECK(name, value, text) \
+    _Static_assert((value) == HRC_LCMT_INPUT_VERDICT_REASON_##name, "FWH_REASONS vs lcmt_input_verdict: " #name);
+FWH_REASONS(FWH_REASON_WIRE_CHECK)
+#undef FWH_REASON_WIRE_CHECK
+_Static_assert(FWH_INPUT_STATUS == HRC_LCMT_INPUT_VERDICT_KIND_STATUS, "input kinds vs the wire");
+_Static_assert(FWH_INPUT_SKELETON == HRC_LCMT_INPUT_VERDICT_KIND_SKELETON, "input kinds vs the wire");
+_Static_assert(FWH_INPUT_TASK == HRC_LCMT_INPUT_VERDICT_KIND_TASK, "input kinds vs the wire");
+_Static_assert(FWH_INPUT_OWN_TICK == HRC_LCMT_INPUT_VERDICT_KIND_OWN_TICK, "input kinds vs the wire");
+
+const char *fwh_reason_name(fwh_reason_t r)
+{
+    switch (r) {
+#define FWH_REASON_CASE(name, value, text) \
+    case FWH_REASON_##name:                \
+        return text;
+        FWH_REASONS(FWH_REASON_CASE)
+#undef FWH_REASON_CASE
+    default:
+        return "?";
+    }
+}
+
 int fwh_init(fwh_t *h, const fw_scenario_t *sc, int32_t skeleton_source, int32_t task_source, const char **why)
 {
     memset(h, 0, sizeof *h);
@@ -23,44 +48,63 @@ int fwh_init(fwh_t *h, const fw_scenario_t *sc, int32_t skeleton_source, int32_t
     return (fw_ctrl_init(&h->ctrl, &h->sc.ctrl, why) == FW_OK) ? 0 : -1;
 }
 
-/* The black-channel checks shared by both protected types: CRC on the raw bytes, then (after
- * decoding) source and sequence. */
-static int guard_seq(fwh_counts_t *c, int64_t *last_seq, int32_t source, int32_t expected, int64_t seq)
+/* Record the verdict on the input just handled and count it. */
+static fwh_reason_t judge(fwh_t *h, fwh_input_t kind, fwh_reason_t reason, int64_t input_id)
 {
-    if (source != expected) {
-        c->foreign++;
-        return 0;
-    }
-    if (seq == *last_seq) {
-        c->repeated++;
-        return 0;
-    }
-    if (seq < *last_seq) {
-        c->reordered++;
-        return 0;
-    }
-    return 1;
+    h->verdict.kind = kind;
+    h->verdict.reason = reason;
+    h->verdict.utime = h->now_us;
+    h->verdict.input_id = input_id;
+    uint32_t *n = &h->counts[kind][reason];
+    *n = (*n < UINT32_MAX) ? *n + 1u : *n;
+    return reason;
 }
 
-int fwh_on_skeleton(fwh_t *h, const uint8_t *data, size_t len)
+uint32_t fwh_count(const fwh_t *h, fwh_input_t kind, fwh_reason_t reason)
+{
+    return ((unsigned)kind < FWH_INPUT_KINDS && (unsigned)reason < FWH_REASON_COUNT) ? h->counts[kind][reason] : 0u;
+}
+
+uint32_t fwh_rejected(const fwh_t *h, fwh_input_t kind)
+{
+    uint32_t n = 0u;
+    for (unsigned r = 1u; r < FWH_REASON_COUNT; r++) {
+        n += fwh_count(h, kind, (fwh_reason_t)r);
+    }
+    return n;
+}
+
+/* The black-channel checks shared by both protected types after decoding: source, sequence. */
+static fwh_reason_t guard_seq(int64_t last_seq, int32_t source, int32_t expected, int64_t seq)
+{
+    if (source != expected) {
+        return FWH_REASON_FOREIGN;
+    }
+    if (seq == last_seq) {
+        return FWH_REASON_REPEATED;
+    }
+    if (seq < last_seq) {
+        return FWH_REASON_REORDERED;
+    }
+    return FWH_REASON_ACCEPTED;
+}
+
+fwh_reason_t fwh_on_skeleton(fwh_t *h, const uint8_t *data, size_t len)
 {
     if (hrc_crc_check(data, len) != HRC_CRC_OK) {
-        h->skel.crc++;
-        return 0;
+        return judge(h, FWH_INPUT_SKELETON, FWH_REASON_CRC, -1);
     }
     hrc_lcmt_human_skeleton m;
     if (hrc_lcmt_human_skeleton_decode(data, 0, (int)len, &m) < 0) {
-        h->skel.malformed++;
-        return 0;
+        return judge(h, FWH_INPUT_SKELETON, FWH_REASON_MALFORMED, -1);
     }
-    int ok = guard_seq(&h->skel, &h->skel_last_seq, m.source_id, h->skeleton_source, m.seq);
-    if (ok && (h->last_utime >= 0) && (h->last_utime - m.sensor_utime > h->sc.ctrl.safety.human.lat_thr_us)) {
-        h->skel.late++; /* captured longer ago than LAT_THR: useless for the stop decision */
-        ok = 0;
+    fwh_reason_t r = guard_seq(h->skel_last_seq, m.source_id, h->skeleton_source, m.seq);
+    if ((r == FWH_REASON_ACCEPTED) && (h->last_utime >= 0) &&
+        (h->last_utime - m.sensor_utime > h->sc.ctrl.safety.human.lat_thr_us)) {
+        r = FWH_REASON_LATE; /* captured longer ago than LAT_THR: useless for the stop decision */
     }
-    if (ok) {
+    if (r == FWH_REASON_ACCEPTED) {
         h->skel_last_seq = m.seq;
-        h->skel.accepted++;
         safety_skeleton_t *f = &h->frame;
         f->t_us = m.sensor_utime;
         f->seq = (uint32_t)m.seq;
@@ -73,36 +117,49 @@ int fwh_on_skeleton(fwh_t *h, const uint8_t *data, size_t len)
         }
         h->have_frame = true;
     }
+    const int64_t id = m.seq;
     hrc_lcmt_human_skeleton_decode_cleanup(&m);
-    return ok;
+    return judge(h, FWH_INPUT_SKELETON, r, id);
 }
 
-int fwh_on_task(fwh_t *h, const uint8_t *data, size_t len)
+fwh_reason_t fwh_on_task(fwh_t *h, const uint8_t *data, size_t len)
 {
     if (hrc_crc_check(data, len) != HRC_CRC_OK) {
-        h->task.crc++;
-        return 0;
+        return judge(h, FWH_INPUT_TASK, FWH_REASON_CRC, -1);
     }
     hrc_lcmt_task_command m;
     if (hrc_lcmt_task_command_decode(data, 0, (int)len, &m) < 0) {
-        h->task.malformed++;
-        return 0;
+        return judge(h, FWH_INPUT_TASK, FWH_REASON_MALFORMED, -1);
     }
-    int ok = guard_seq(&h->task, &h->task_last_seq, m.source_id, h->task_source, m.seq);
-    if (ok && m.command != HRC_LCMT_TASK_COMMAND_COMMAND_START && m.command != HRC_LCMT_TASK_COMMAND_COMMAND_NONE) {
-        h->task.malformed++; /* STOP is not supported by this port yet: refused, counted */
-        ok = 0;
+    fwh_reason_t r = guard_seq(h->task_last_seq, m.source_id, h->task_source, m.seq);
+    if ((r == FWH_REASON_ACCEPTED) && (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_START) &&
+        (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_NONE)) {
+        r = FWH_REASON_UNSUPPORTED; /* STOP is not supported by this port yet: refused, counted */
     }
-    if (ok) {
+    if (r == FWH_REASON_ACCEPTED) {
         h->task_last_seq = m.seq;
-        h->task.accepted++;
         if (m.command == HRC_LCMT_TASK_COMMAND_COMMAND_START) {
             h->goal_W = fw_v3((fw_real)m.p_W_goal[0], (fw_real)m.p_W_goal[1], (fw_real)m.p_W_goal[2]);
             h->have_goal = true;
         }
     }
+    const int64_t id = m.seq;
     hrc_lcmt_task_command_decode_cleanup(&m);
-    return ok;
+    return judge(h, FWH_INPUT_TASK, r, id);
+}
+
+int fwh_encode_verdict(const fwh_t *h, int64_t record_seq, int64_t input_seq, uint8_t *buf, int cap)
+{
+    hrc_lcmt_input_verdict m;
+    memset(&m, 0, sizeof m);
+    m.utime = h->verdict.utime;
+    m.record_seq = record_seq;
+    m.input_seq = input_seq;
+    m.kind = (int8_t)h->verdict.kind;
+    m.accepted = (h->verdict.reason == FWH_REASON_ACCEPTED) ? 1 : 0;
+    m.reason = (int32_t)h->verdict.reason;
+    m.input_id = h->verdict.input_id;
+    return hrc_lcmt_input_verdict_encode(buf, 0, cap, &m);
 }
 
 static int32_t sat_flags(uint32_t ik)
@@ -166,6 +223,7 @@ static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_re
     m.mode_prev = (int8_t)t->mode_from;
     m.cause = t->cause;
     m.task_enabled = t->task_enabled ? 1 : 0;
+    m.completed = t->completed ? 1 : 0;
     m.speed_scale = (double)t->speed_scale;
     m.posture_gain = (double)t->posture_gain;
     m.human_ok = ((t->monitors & FW_CTRL_MON_STREAM) == 0u) ? 1 : 0;
@@ -251,35 +309,34 @@ static void tick(fwh_t *h, int64_t now_us, bool fresh, const fw_real q[7], const
     encode(h, now_us, q, dq, st, o);
 }
 
-int fwh_on_status(fwh_t *h, const uint8_t *data, size_t len, fwh_out_t *out)
+fwh_reason_t fwh_on_status(fwh_t *h, const uint8_t *data, size_t len, fwh_out_t *out)
 {
     drake_lcmt_panda_status s;
     if (drake_lcmt_panda_status_decode(data, 0, (int)len, &s) < 0) {
-        h->status_rejected++;
-        return 0;
+        return judge(h, FWH_INPUT_STATUS, FWH_REASON_MALFORMED, -1);
     }
-    int ok = (s.num_joints == 7) && (s.utime > h->last_utime); /* utime monotonicity guard */
+    fwh_reason_t r = (s.num_joints != 7)          ? FWH_REASON_JOINT_COUNT
+                     : (s.utime <= h->last_utime) ? FWH_REASON_UTIME /* monotonicity guard */
+                                                  : FWH_REASON_ACCEPTED;
     fw_real q[7], dq[7];
-    for (int i = 0; ok && i < 7; i++) {
+    for (int i = 0; (r == FWH_REASON_ACCEPTED) && i < 7; i++) {
         q[i] = (fw_real)s.joint_position[i];
         dq[i] = (fw_real)s.joint_velocity[i];
     }
     const int64_t utime = s.utime;
     drake_lcmt_panda_status_decode_cleanup(&s);
-    if (!ok) {
-        h->status_rejected++;
-        return 0;
+    if (r != FWH_REASON_ACCEPTED) {
+        return judge(h, FWH_INPUT_STATUS, r, utime);
     }
-    h->status_accepted++;
     h->last_utime = utime;
     tick(h, utime, true, q, dq, out);
-    return 1;
+    return judge(h, FWH_INPUT_STATUS, FWH_REASON_ACCEPTED, utime);
 }
 
 void fwh_tick_without_status(fwh_t *h, int64_t now_us, fwh_out_t *out)
 {
-    h->ticks_without_status++;
     const fw_real *q = h->ctrl.q_meas_last;
     const fw_real zero[7] = {0};
     tick(h, now_us, false, q, zero, out);
+    (void)judge(h, FWH_INPUT_OWN_TICK, FWH_REASON_ACCEPTED, now_us);
 }
