@@ -12,6 +12,8 @@
 #                 (bit-reproducible); MODE=free-run: real-time pacing, fw_host --hal real
 #                 under SCHED_FIFO where permitted.
 # Exit status: 0 done, 1 a process failed or the firmware record is incomplete, 2 bad scenario.
+# For tests: RUN_DURATION=S shortens the run; FW_HOST_ARGS="..." adds fw_host options (e.g. a tiny
+# record ring and a stalled writer, to see a drop fail the run).
 set -euo pipefail
 SCENARIO=${1:-s4}
 BUILD=${2:-build}
@@ -73,6 +75,9 @@ NICE=(); [[ $(id -u) -eq 0 ]] && NICE=(nice -n -10)
 "${NICE[@]}" lcm-logger --lcm-url="$URL" -q -f "$RUN_DIR/run.lcmlog" & pids+=($!)
 FW_ARGS=(--scenario "$SC_FILE" --lcm-url "$URL" --status-timeout 1.0 --record "$RUN_DIR/fw.lcmlog"
          --run-id "$run_uid" --git-commit "$commit")
+# shellcheck disable=SC2206
+[[ -n "${FW_HOST_ARGS:-}" ]] && FW_ARGS+=($FW_HOST_ARGS)
+[[ -n "${RUN_DURATION:-}" ]] && DURATION=$RUN_DURATION
 SIM_ARGS=(--lockstep)
 if [[ $MODE == free-run ]]; then
   FW_ARGS+=(--hal real --status-timeout 0.02)

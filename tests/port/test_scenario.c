@@ -1,7 +1,10 @@
 /* tests/port/test_scenario.c - the scenario files in data/scenarios load; typos, bad values and
  * unreachable targets are refused with file:line or a reason, never half-loaded. */
+#define _XOPEN_SOURCE 700
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "scenario.h"
 #include "test_support.h"
@@ -62,11 +65,41 @@ static void test_mistakes_are_refused_with_a_clear_reason(void **state)
     expect("[timing]\nperiod_s = 0.5\n", "timing.period_s = 0.5 is out of range");
 }
 
+static void test_a_relative_trace_resolves_next_to_the_scenario_not_in_the_callers_directory(void **state)
+{
+    (void)state;
+    static fw_scenario_t s;
+    char err[CFG_ERR_LEN], cwd[4096], abs_sc[4200], want[4200];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    snprintf(abs_sc, sizeof abs_sc, "%s/data/scenarios/s5.ini", cwd); /* names data/traces/reach_elbow.csv */
+    snprintf(want, sizeof want, "%s/data/traces/reach_elbow.csv", cwd);
+    assert_int_equal(chdir("/tmp"), 0);
+    const int rc = fw_scenario_load(abs_sc, FW_R(0.0), &s, err);
+    assert_int_equal(chdir(cwd), 0);
+    if (rc != 0) {
+        fail_msg("%s", err);
+    }
+    char *real_want = realpath(want, NULL), *real_got = realpath(s.trace, NULL);
+    assert_non_null(real_got);
+    assert_string_equal(real_got, real_want);
+    free(real_want);
+    free(real_got);
+    /* a trace that exists nowhere is refused with what was looked for */
+    FILE *f = fopen("/tmp/fw_test_missing_trace.ini", "w");
+    assert_non_null(f);
+    fputs("[scenario]\nid = 4\n[human]\nsource = trace\ntrace = data/traces/nope.csv\n", f);
+    fclose(f);
+    assert_int_equal(fw_scenario_load("/tmp/fw_test_missing_trace.ini", FW_R(0.0), &s, err), -1);
+    assert_non_null(strstr(err, "data/traces/nope.csv: no such file next to the scenario or in a parent directory"));
+    remove("/tmp/fw_test_missing_trace.ini");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_committed_scenario_loads_with_its_defaults),
         cmocka_unit_test(test_mistakes_are_refused_with_a_clear_reason),
+        cmocka_unit_test(test_a_relative_trace_resolves_next_to_the_scenario_not_in_the_callers_directory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

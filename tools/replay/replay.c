@@ -328,7 +328,7 @@ static void record_verdict(replay_t *r, const lcm_eventlog_event_t *ev, int64_t 
         return;
     }
     if (v.kind == HRC_LCMT_INPUT_VERDICT_KIND_OWN_TICK) {
-        replay_tick_t *t = replay_match_push(&r->m, off);
+        replay_tick_t *t = replay_match_push(&r->m, off, HRC_CHANNEL_FW_INPUT_VERDICT);
         fwh_tick_without_status(&r->h, v.utime, &t->out);
         emit_tick(r, t, ev->timestamp);
         return;
@@ -400,7 +400,7 @@ static void feed_input(replay_t *r, const lcm_eventlog_event_t *ev, int64_t off)
             r->jumped = 0;
             r->last_status_utime = r->h.last_utime;
             saw_utime(r, r->h.last_utime);
-            replay_tick_t *t = replay_match_push(&r->m, off);
+            replay_tick_t *t = replay_match_push(&r->m, off, HRC_CHANNEL_PANDA_STATUS);
             t->out = tmp;
             emit_tick(r, t, ev->timestamp);
         }
@@ -423,7 +423,7 @@ static void feed_output(replay_t *r, int kind, const lcm_eventlog_event_t *ev, i
         return;
     }
     if (t == NULL) { /* bus log: fw_host ticked without a status here (its status timeout) */
-        t = replay_match_push(&r->m, -1);
+        t = replay_match_push(&r->m, -1, "");
         fwh_tick_without_status(&r->h, r->h.now_us + r->dt_us, &t->out);
         emit_tick(r, t, ev->timestamp);
     }

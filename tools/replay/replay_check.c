@@ -107,6 +107,30 @@ static void explain_unreadable(const replay_reader_t *rd, int64_t start, char *w
     }
 }
 
+static int64_t be64(const uint8_t *b)
+{
+    return (int64_t)(((uint64_t)be32(b) << 32) | (uint64_t)be32(b + 4));
+}
+
+/* A forward jump of the event number is a cut (events missing) only if the numbering goes on
+ * from the new number: the next event's number is one more, or this is the last event. A lone
+ * changed number is damage. */
+static int numbering_continues(const replay_reader_t *rd, int64_t next_off, int64_t num)
+{
+    uint8_t h[12];
+    FILE *f = fopen(rd->path, "rb");
+    int ok = (f != NULL);
+    if (ok && fseeko(f, (off_t)next_off, SEEK_SET) == 0 && fread(h, 1, sizeof h, f) == sizeof h) {
+        ok = (be32(h) == REPLAY_SYNC) && (be64(h + 4) == num + 1);
+    } else if (ok) {
+        ok = (rd->file_size >= 0 && next_off >= rd->file_size); /* the last event */
+    }
+    if (f != NULL) {
+        fclose(f);
+    }
+    return ok;
+}
+
 static int printable(const char *s, int n)
 {
     for (int i = 0; i < n; i++) {
@@ -136,7 +160,8 @@ int replay_reader_next(replay_reader_t *rd, lcm_eventlog_event_t **ev, int64_t *
         snprintf(buf, sizeof buf, "%" PRId64 " bytes of garbage before the next sync word (at offset %" PRId64 ")",
                  at - start, at);
         bad = buf;
-    } else if (rd->next_num >= 0 && e->eventnum < rd->next_num) {
+    } else if (rd->next_num >= 0 && (e->eventnum < rd->next_num ||
+                                      (e->eventnum > rd->next_num && !numbering_continues(rd, end, e->eventnum)))) {
         snprintf(buf, sizeof buf, "event number %" PRId64 ", expected %" PRId64, e->eventnum, rd->next_num);
         bad = buf;
     } else if (rd->next_num >= 0 && (e->timestamp < rd->last_ts - TS_BACK_US || e->timestamp > rd->last_ts + TS_JUMP_US)) {

@@ -16,7 +16,7 @@ void replay_match_init(replay_match_t *m, int compare, int ignore_timing)
     m->ignore_timing = ignore_timing;
 }
 
-replay_tick_t *replay_match_push(replay_match_t *m, int64_t input_off)
+replay_tick_t *replay_match_push(replay_match_t *m, int64_t input_off, const char *input_ch)
 {
     if (m->len == REPLAY_QCAP) {
         m->head = (m->head + 1u) % REPLAY_QCAP; /* the run never answered that one in the log */
@@ -26,6 +26,7 @@ replay_tick_t *replay_match_push(replay_match_t *m, int64_t input_off)
     replay_tick_t *t = &m->q[(m->head + m->len) % REPLAY_QCAP];
     m->len++;
     t->input_off = input_off;
+    t->input_ch = input_ch;
     t->cmd_done = 0;
     t->tel_done = 0;
     m->replayed++;
@@ -70,7 +71,7 @@ static void note_divergence(replay_match_t *m, const replay_tick_t *t, const cha
     }
     char input[64] = "no status (fw_host's own tick)";
     if (t->input_off >= 0) {
-        snprintf(input, sizeof input, "input at offset %" PRId64, t->input_off);
+        snprintf(input, sizeof input, "input %s at offset %" PRId64, t->input_ch, t->input_off);
     }
     char buf[1024];
     snprintf(buf, sizeof buf, "tick %lld (utime %lld): %s.%s (recorded event at offset %" PRId64 "; %s)", tick, utime,

@@ -16,6 +16,7 @@
 typedef struct {
     fwh_out_t out;
     int64_t input_off;      /* file offset of the event that made the tick, -1: none */
+    const char *input_ch;   /* its channel (PANDA_STATUS, or FW_INPUT_VERDICT for an own tick) */
     int cmd_done, tel_done; /* matched against the recorded outputs */
 } replay_tick_t;
 
@@ -33,7 +34,7 @@ typedef struct {
 
 void replay_match_init(replay_match_t *m, int compare, int ignore_timing);
 /* A replayed tick (its outputs in *t->out after the call's caller fills them). */
-replay_tick_t *replay_match_push(replay_match_t *m, int64_t input_off);
+replay_tick_t *replay_match_push(replay_match_t *m, int64_t input_off, const char *input_ch);
 /* The oldest queued tick whose command (kind 0) or telemetry (kind 1) is unmatched, or NULL. */
 replay_tick_t *replay_match_pending(replay_match_t *m, int kind);
 /* Compare a recorded output (kind 0 PANDA_COMMAND, 1 FW_TELEMETRY) with tick t. */

@@ -1,10 +1,13 @@
-"""Record a short closed-loop run (fw_host + hostsim + lcm-logger on a private LCM URL) into an
-LCM log, and check that the recording is complete. Used by the tests; also handy by hand:
+"""Record a short closed-loop run (fw_host + hostsim on a private loopback LCM URL, optionally
+lcm-logger for the bus) into a directory laid out like a make-run directory:
 
-    python -m report.record --out RUN.lcmlog [--scenario FILE] [--trace CSV] [--duration S] [--port N]
+    DIR/fw.lcmlog    fw_host's flight record (always complete, or fw_host exits 3)
+    DIR/run.lcmlog   the bus as lcm-logger saw it (with bus=True)
 
-The logger asks for a 4 MB receive buffer (recv_buf_size): with the default one a loaded machine
-drops UDP datagrams, and a log that lost an input can no longer be replayed bit-exactly.
+    python -m report.record --out DIR [--scenario FILE] [--trace CSV] [--duration S] [--port N] [--bus]
+
+Used by the tests; handy by hand. There is no retry: the flight record is lossless by design
+(fw_host's ring and writer thread), and a run whose record is incomplete is an error.
 """
 
 import argparse
@@ -13,6 +16,8 @@ import signal
 import subprocess
 import sys
 import time
+
+from . import completeness
 
 Q0 = "0,-0.785398163,0,-2.35619449,0,1.57079633,0.785398163"
 
@@ -26,95 +31,59 @@ def binaries(root="."):
 
 
 def _stop(p):
-    if p is not None and p.poll() is None:
-        p.send_signal(signal.SIGINT)
-        try:
-            p.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
-
-
-def record(out, port, scenario="data/scenarios/s4.ini", trace="data/traces/reach_withdraw.csv", duration=3.0,
-           root=".", timeout=120.0):
-    """One run; returns hostsim's exit status. Every process is stopped before returning."""
-    fw_host, hostsim = binaries(root)
-    url = f"udpm://239.255.76.67:{port}?ttl=0"
-    procs = []
+    """SIGTERM and wait; returns the exit status."""
+    if p.poll() is None:
+        p.send_signal(signal.SIGTERM)
     try:
-        logger = subprocess.Popen(["lcm-logger", f"--lcm-url={url}&recv_buf_size=4194304", "-f", "-q", out],
-                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        procs.append(logger)
-        time.sleep(0.3)
-        fw = subprocess.Popen([fw_host, "--scenario", scenario, "--lcm-url", url, "--quiet"],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        procs.append(fw)
-        time.sleep(0.3)
-        sim = subprocess.run([hostsim, "--trace", trace, "--duration", str(duration), "--q0", Q0, "--lcm-url", url],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=timeout)
-        time.sleep(0.2)
-        _stop(fw)
-        time.sleep(0.3)
-        return sim.returncode
+        return p.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        return p.wait()
+
+
+def record(out_dir, port, scenario="data/scenarios/s4.ini", trace="data/traces/reach_withdraw.csv", duration=3.0,
+           root=".", timeout=120.0, bus=False, fw_args=(), sim_args=()):
+    """One run into out_dir; returns (hostsim exit status, fw_host exit status, fw_host stderr)."""
+    fw_host, hostsim = binaries(root)
+    os.makedirs(out_dir, exist_ok=True)
+    url = f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=4194304"
+    logger = None
+    fw_err = os.path.join(out_dir, "fw_host.log")
+    try:
+        if bus:
+            logger = subprocess.Popen(["lcm-logger", f"--lcm-url={url}", "-f", "-q", os.path.join(out_dir, "run.lcmlog")],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            time.sleep(0.3)
+        with open(fw_err, "w") as err:
+            fw = subprocess.Popen([fw_host, "--scenario", scenario, "--lcm-url", url, "--status-timeout", "1.0",
+                                   "--record", os.path.join(out_dir, "fw.lcmlog"), *fw_args],
+                                  stdout=subprocess.DEVNULL, stderr=err, cwd=root)
+            time.sleep(0.3)
+            sim = subprocess.run([hostsim, "--lockstep", "--trace", trace, "--duration", str(duration), "--q0", Q0,
+                                  "--lcm-url", url, *sim_args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                 timeout=timeout, cwd=root)
+            fw_rc = _stop(fw)
     finally:
-        for p in reversed(procs):
-            _stop(p)
-
-
-def completeness(path):
-    """None if every PANDA_STATUS utime follows the previous by one step and is answered by a
-    PANDA_COMMAND and an FW_TELEMETRY of the same utime; else what is missing."""
-    import lcm
-    from drake import lcmt_panda_command, lcmt_panda_status
-    from hrc import lcmt_fw_telemetry
-
-    st, cmd, tel = [], set(), set()
-    log = lcm.EventLog(path, "r")
-    for ev in log:
-        if ev.channel == "PANDA_STATUS":
-            st.append(lcmt_panda_status.decode(ev.data).utime)
-        elif ev.channel == "PANDA_COMMAND":
-            cmd.add(lcmt_panda_command.decode(ev.data).utime)
-        elif ev.channel == "FW_TELEMETRY":
-            tel.add(lcmt_fw_telemetry.decode(ev.data).utime)
-    log.close()
-    uniq = sorted(set(st))
-    if len(uniq) < 2:
-        return "fewer than two PANDA_STATUS"
-    step = uniq[1] - uniq[0]
-    for a, b in zip(uniq, uniq[1:]):
-        if b - a != step:
-            return f"PANDA_STATUS utime jumps {a} -> {b}"
-    for u in uniq:
-        if u not in cmd or u not in tel:
-            return f"status utime {u} has no recorded PANDA_COMMAND/FW_TELEMETRY"
-    return None
-
-
-def record_complete(out, port, attempts=4, **kw):
-    """record() until the log is complete (the recorder may drop datagrams on a loaded machine);
-    returns (attempts used, None) or raises RuntimeError with the last problem."""
-    problems = []
-    for i in range(attempts):
-        rc = record(out, port + i, **kw)
-        problem = f"hostsim exit status {rc}" if rc != 0 else completeness(out)
-        if problem is None:
-            return i + 1
-        problems.append(f"port {port + i}: {problem}")
-    raise RuntimeError(f"no complete recording in {attempts} attempts: " + "; ".join(problems))
+        if logger is not None:
+            time.sleep(0.2)
+            _stop(logger)
+    with open(fw_err) as f:
+        return sim.returncode, fw_rc, f.read()
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(prog="report.record", description=__doc__.split("\n\n")[0])
-    p.add_argument("--out", required=True, metavar="RUN.lcmlog")
+    p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--scenario", default="data/scenarios/s4.ini")
     p.add_argument("--trace", default="data/traces/reach_withdraw.csv")
     p.add_argument("--duration", type=float, default=3.0, metavar="S")
     p.add_argument("--port", type=int, default=7790)
+    p.add_argument("--bus", action="store_true", help="also record the bus with lcm-logger (DIR/run.lcmlog)")
     a = p.parse_args(argv)
-    n = record_complete(a.out, a.port, scenario=a.scenario, trace=a.trace, duration=a.duration)
-    sys.stderr.write(f"report.record: wrote {a.out} (complete, attempt {n})\n")
-    return 0
+    sim_rc, fw_rc, _ = record(a.out, a.port, scenario=a.scenario, trace=a.trace, duration=a.duration, bus=a.bus)
+    c = completeness.check_record(os.path.join(a.out, "fw.lcmlog"))
+    sys.stderr.write(f"report.record: hostsim exit {sim_rc}, fw_host exit {fw_rc}; {c.line()}\n")
+    return 0 if (sim_rc == 0 and fw_rc == 0 and c.lost == 0 and c.finished) else 1
 
 
 if __name__ == "__main__":

@@ -58,3 +58,42 @@ def to_plain(value):
     if isinstance(value, bytes):
         return value.hex()
     return value
+
+
+def utime_of(table, data):
+    """[s] the message's leading int64 utime field (every drake.* and hrc.* type of this project
+    starts with one), or None for an unknown type."""
+    cls = table.get(bytes(data[:8]))
+    if cls is None or len(data) < 16 or not cls.__slots__ or cls.__slots__[0] != "utime":
+        return None
+    return int.from_bytes(bytes(data[8:16]), "big", signed=True) * 1e-6
+
+
+# Integer fields shown with their names: (field, prefix of the type's constants). Constants of the
+# generated class are the one source (lcmtypes/*.lcm), e.g. MODE_HOLD = 3 -> "HOLD".
+NAMED_FIELDS = (("mode", "MODE_"), ("mode_prev", "MODE_"), ("cause", "CAUSE_"), ("reason", "REASON_"),
+                ("kind", "KIND_"), ("why", "WHY_"), ("command", "COMMAND_"), ("time_law", "LAW_"),
+                ("robot_mode", "k"), ("control_mode", "CONTROL_MODE_"))
+
+
+def constant_names(cls, prefix):
+    """{value: NAME} of the class constants starting with prefix (prefix removed)."""
+    out = {}
+    for k in dir(cls):
+        if k.startswith(prefix) and k[len(prefix):] and not k.startswith("_"):
+            v = getattr(cls, k)
+            if isinstance(v, int) and not isinstance(v, bool):
+                out.setdefault(v, k[len(prefix):])
+    return out
+
+
+def named(msg):
+    """to_plain(msg) plus '<field>_name' next to every field of NAMED_FIELDS the type has
+    constants for (unknown values: '?')."""
+    d = to_plain(msg)
+    for f, prefix in NAMED_FIELDS:
+        if f in d and isinstance(d[f], int):
+            names = constant_names(type(msg), prefix)
+            if names:
+                d[f + "_name"] = names.get(d[f], "?")
+    return d

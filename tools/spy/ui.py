@@ -6,7 +6,7 @@ up/down select a channel, Home/End jump to the start/end of a log, q quit."""
 import curses
 import time
 
-from .lcmtypes_table import decode, to_plain, type_name
+from .lcmtypes_table import decode, named, type_name
 
 KEYS = "space pause  <-/-> seek 1 s  PgUp/PgDn 10 s  up/down select  q quit"
 
@@ -64,7 +64,7 @@ class View:
             cls, msg = decode(self.bus.table, data) if data is not None else (None, None)
             title = f"last {rows[self.selected]['name']} ({type_name(cls) if cls else 'unknown type'})"
             scr.addnstr(top, 0, title, w - 1, curses.A_BOLD)
-            fields = to_plain(msg) if msg is not None else {}
+            fields = named(msg) if msg is not None else {}
             for j, (k, v) in enumerate(fields.items()):
                 y = top + 1 + j // 2
                 x = 0 if j % 2 == 0 else w // 2

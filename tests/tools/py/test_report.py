@@ -1,5 +1,7 @@
-"""report (tools/report): on a real run it writes the §5.4.1 columns, the plots, the tables, a
-manifest and checksums, and its summary numbers equal the ones computed here from the log; on a
+"""report (tools/report): on a real run directory (the firmware's flight record fw.lcmlog and the
+bus log run.lcmlog) it writes the §5.4.1 columns, the plots, the tables, a manifest and
+checksums, states the completeness of both logs first, and its summary numbers equal the ones
+computed here from the logs; an incomplete flight record is stated and fails (exit 3); on a
 synthetic log with a known timeline it applies the documented completion and stop rules."""
 
 import csv
@@ -37,13 +39,16 @@ def run_report(log, out, *extra):
 
 
 def decode_log(path):
+    """(telemetry, truth) of a log, or of a run directory (fw.lcmlog and run.lcmlog)."""
     from hrc import lcmt_fw_telemetry, lcmt_sim_truth
     tel, truth = [], []
-    for ev in lcm.EventLog(path, "r"):
-        if ev.channel == "FW_TELEMETRY":
-            tel.append(lcmt_fw_telemetry.decode(ev.data))
-        elif ev.channel == "SIM_TRUTH":
-            truth.append(lcmt_sim_truth.decode(ev.data))
+    paths = [os.path.join(path, "fw.lcmlog"), os.path.join(path, "run.lcmlog")] if os.path.isdir(path) else [path]
+    for i, p in enumerate(paths):
+        for ev in lcm.EventLog(p, "r"):
+            if ev.channel == "FW_TELEMETRY" and i == 0:
+                tel.append(lcmt_fw_telemetry.decode(ev.data))
+            elif ev.channel == "SIM_TRUTH" and (i == 1 or len(paths) == 1):
+                truth.append(lcmt_sim_truth.decode(ev.data))
     return tel, truth
 
 
@@ -58,13 +63,13 @@ def parse_line(line):
 
 @pytest.fixture(scope="module")
 def real(tmp_path_factory):
-    d = tmp_path_factory.mktemp("report")
-    log = str(d / "run.lcmlog")
-    record.record_complete(log, 7600 + os.getpid() % 200 * 3, root=ROOT, duration=3.0)
-    out = str(d / "out")
-    r = run_report(log, out, "--scenario", SCEN)
+    d = str(tmp_path_factory.mktemp("report"))
+    sim_rc, fw_rc, err = record.record(d, 7600 + os.getpid() % 200 * 3, root=ROOT, duration=3.0, bus=True)
+    assert sim_rc == 0 and fw_rc == 0, err
+    out = os.path.join(d, "out")
+    r = run_report(d, out, "--scenario", SCEN)
     assert r.returncode == 0, r.stderr
-    return log, out, r.stdout.strip().splitlines()[-1]
+    return d, out, r.stdout.strip().splitlines()[-1]
 
 
 def test_signals_csv_has_the_columns_with_units_and_one_row_per_telemetry_tick(real):
@@ -124,7 +129,10 @@ def test_report_page_tables_manifest_and_checksums(real):
         assert table in headings, table
     assert "<table>" in page and "Totals" in page
     man = json.load(open(os.path.join(out, "manifest.json")))
-    assert man["log"]["sha256"] == hashlib.sha256(open(log, "rb").read()).hexdigest()
+    fw = os.path.join(log, "fw.lcmlog")
+    assert man["log"]["sha256"] == hashlib.sha256(open(fw, "rb").read()).hexdigest()
+    assert man["records"]["fw"]["lost"] == 0 and man["records"]["fw"]["finished"] is True
+    assert man["records"]["bus"]["kind"] == "bus"
     assert man["scenario_id"] == 4
     sums = dict(reversed(l.split("  ", 1)) for l in open(os.path.join(out, "SHA256SUMS")).read().splitlines())
     files = sorted(n for n in os.listdir(out) if n != "SHA256SUMS")
@@ -160,7 +168,7 @@ def test_completion_time_and_stops_follow_the_documented_rules_on_a_synthetic_lo
     synthetic_log(log)
     r = run_report(log, str(tmp_path / "out"))
     assert r.returncode == 0, r.stderr
-    assert r.stdout.strip() == "completed=yes t=0.800 s stops=2 d_min_true=0.1230 m"
+    assert r.stdout.strip() == "completed=yes t=0.800 s stops=2 d_min_true=0.1230 m lost=bus:0"
     s = json.load(open(tmp_path / "out" / "summary.json"))
     assert s["stop_times_s"] == [0.2, 0.6] and s["release_times_s"] == [0.3, 0.65]
     assert s["time_in_hold_s"] == pytest.approx(0.150)
@@ -171,3 +179,40 @@ def test_a_bad_log_is_one_error_line_with_exit_2(tmp_path):
     bad.write_bytes(b"not a log")
     r = run_report(str(bad), str(tmp_path / "out"))
     assert r.returncode == 2 and r.stderr.startswith("report: error:") and r.stderr.count("\n") == 1, r.stderr
+
+
+def test_the_report_states_both_logs_completeness_first_and_the_summary_counts_them(real):
+    from report import completeness
+    d, out, line = real
+    md = open(os.path.join(out, "report.md")).read().splitlines()
+    assert md[2].startswith("Record complete: ") and "fw.lcmlog: complete" in md[2], md[:4]
+    # the bus log (lcm-logger over UDP) may lose messages on a loaded machine: the report says so
+    bus = completeness.check_bus(os.path.join(d, "run.lcmlog"))
+    assert md[3].startswith("Record complete: " if bus.lost == 0 else "RECORD INCOMPLETE: ") and "run.lcmlog" in md[3]
+    assert line.endswith(f" lost=fw:0,bus:{bus.lost}"), line
+
+
+def test_an_incomplete_flight_record_is_stated_at_the_top_counted_in_the_summary_and_fails(real, tmp_path):
+    d, _, _ = real
+    data = open(os.path.join(d, "fw.lcmlog"), "rb").read()
+    # take out whole events: everything from the 1000th PANDA_STATUS event up to the 1002nd
+    import struct
+    hdr = struct.Struct(">IqqII")
+    offs, off, status = [], 0, []
+    while off < len(data):
+        _, _, _, cl, dl = hdr.unpack_from(data, off)
+        ch = data[off + hdr.size: off + hdr.size + cl].decode()
+        if ch == "PANDA_STATUS":
+            status.append(off)
+        off += hdr.size + cl + dl
+    cut = tmp_path / "cut"
+    cut.mkdir()
+    (cut / "fw.lcmlog").write_bytes(data[:status[1000]] + data[status[1002]:])
+    r = run_report(str(cut), str(tmp_path / "out"), "--scenario", SCEN)
+    assert r.returncode == 3, r.stderr
+    md = open(tmp_path / "out" / "report.md").read().splitlines()
+    assert md[2].startswith("RECORD INCOMPLETE: ") and "events missing between utime" in md[2], md[:3]
+    n = int(r.stdout.strip().rsplit("lost=fw:", 1)[1])
+    assert n >= 8  # two ticks: status, verdict, command, telemetry each
+    man = json.load(open(tmp_path / "out" / "manifest.json"))
+    assert man["records"]["fw"]["lost"] == n

@@ -59,11 +59,13 @@ def test_once_json_on_a_log_lists_every_channel_with_count_rate_type_and_last_me
     assert sorted(ch) == ["FW_TELEMETRY", "PANDA_STATUS", "SOMEONE_ELSE"]
     st, tel, other = ch["PANDA_STATUS"], ch["FW_TELEMETRY"], ch["SOMEONE_ELSE"]
     assert (st["count"], tel["count"], other["count"]) == (50, 20, 5)
-    assert st["rate_hz"] == pytest.approx(100.0, rel=1e-6)
-    assert tel["rate_hz"] == pytest.approx(10.0, rel=1e-6)
+    # the status' own utime steps 1 ms (a lockstep run written 10x slower than real time): its rate
+    # is measured on that clock; the telemetry here has no increasing utime: receive time
+    assert st["rate_hz"] == pytest.approx(1000.0, rel=1e-6) and st["rate_clock"] == "utime"
+    assert tel["rate_hz"] == pytest.approx(10.0, rel=1e-6) and tel["rate_clock"] == "receive"
     assert (st["type"], tel["type"], other["type"]) == ("drake.lcmt_panda_status", "hrc.lcmt_fw_telemetry", None)
     assert st["last"]["utime"] == 49000 and st["last"]["joint_position"][2] == pytest.approx(4.9 + 2)
-    assert tel["last"]["tick"] == 19 and tel["last"]["mode"] == 3
+    assert tel["last"]["tick"] == 19 and tel["last"]["mode"] == 3 and tel["last"]["mode_name"] == "HOLD"
     assert tel["last"]["d_min"] is None  # NaN is written as null: strict JSON
     assert other["last"] is None
 
