@@ -24,14 +24,16 @@ PY
 )"
 PORT=$((7900 + RANDOM % 90))
 URL="udpm://239.255.76.67:$PORT?ttl=0"
-"$BUILD/bin/fw_host" --scenario "$SC" --lcm-url "$URL" --quiet > "$LOG_DIR/fw_host.log" 2>&1 &
+KEY="$LOG_DIR/cell.key"  # signed skeletons, as in make run (the HMAC is part of the loop's cost)
+(umask 077 && od -An -N32 -tx1 /dev/urandom | tr -d ' \n' > "$KEY" && echo >> "$KEY")
+"$BUILD/bin/fw_host" --scenario "$SC" --lcm-url "$URL" --key "$KEY" --quiet > "$LOG_DIR/fw_host.log" 2>&1 &
 fw_pid=$!
 trap 'kill -TERM "$fw_pid" 2>/dev/null; wait "$fw_pid" 2>/dev/null' EXIT
 sleep 0.5
 trace_args=()
 [[ -n "$TRACE" ]] && trace_args=(--trace "$TRACE" --phase-offset "$PHASE")
 timeout 600 "$BUILD/bin/hostsim" --lockstep --duration "$DURATION" --period "$PERIOD" --seed "$SEED" --q0 "$Q0" \
-  "${trace_args[@]}" --lcm-url "$URL" > "$LOG_DIR/hostsim.log" 2>&1
+  "${trace_args[@]}" --key "$KEY" --lcm-url "$URL" > "$LOG_DIR/hostsim.log" 2>&1
 rc=$?
 line=$(grep -E 'real-time factor' "$LOG_DIR/hostsim.log" | tail -n 1)
 echo "scenario=$SC duration=$DURATION period=$PERIOD"

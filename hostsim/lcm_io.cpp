@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <vector>
 
+#include "hrc_auth.h"
 #include "hrc_crc.h"
 
 namespace hostsim {
@@ -56,10 +57,22 @@ bool LcmIo::publish_status(const drake::lcmt_panda_status &m) { return publish(k
 
 bool LcmIo::publish_truth(const hrc::lcmt_sim_truth &m) { return publish(kChannelTruth, encode(m)); }
 
+void LcmIo::set_key(const uint8_t key[32])
+{
+    for (int i = 0; i < 32; i++) {
+        key_[i] = key[i];
+    }
+    have_key_ = true;
+}
+
 bool LcmIo::publish_skeleton(const hrc::lcmt_human_skeleton &m)
 {
     std::vector<uint8_t> b = encode(m);
-    if (b.empty() || hrc_crc_stamp(b.data(), b.size()) != HRC_CRC_OK) {
+    if (b.empty()) {
+        return false;
+    }
+    if (have_key_ ? (hrc_auth_sign(b.data(), b.size(), key_) != HRC_AUTH_OK)
+                  : (hrc_crc_stamp(b.data(), b.size()) != HRC_CRC_OK)) {
         return false;
     }
     return publish(kChannelSkeleton, b);

@@ -1,5 +1,6 @@
 // hostsim/lcm_io.h - hostsim's LCM transport: publishes PANDA_STATUS, HUMAN_SKELETON
-// (crc32 stamped on the encoded bytes, lcmtypes/hrc_crc.h) and SIM_TRUTH, and queues the
+// (signed with the cell key and crc32 stamped on the encoded bytes, lcmtypes/hrc_auth.h and
+// hrc_crc.h) and SIM_TRUTH, and queues the
 // PANDA_COMMAND messages it receives (decoded here; undecodable ones are counted). Uses
 // LCM's C API (the C++ wrapper's member-function subscription misbehaves under UBSan with
 // this LCM 1.3 build); the messages are the generated C++ types.
@@ -38,8 +39,11 @@ public:
 
     bool publish_status(const drake::lcmt_panda_status &m);
     bool publish_truth(const hrc::lcmt_sim_truth &m);
-    // Encodes, stamps crc32 over the encoded bytes, publishes.
+    // Encodes, signs (HMAC-SHA256 tag with the key, if one is set) and stamps crc32 over the
+    // encoded bytes (lcmtypes/hrc_auth.h), publishes.
     bool publish_skeleton(const hrc::lcmt_human_skeleton &m);
+    // The cell's key for publish_skeleton (32 bytes); without one the tag stays zero.
+    void set_key(const uint8_t key[32]);
 
     // Wait up to timeout_us [us] for traffic and dispatch what arrived: > 0 handled,
     // 0 timeout (or interrupted by a signal), < 0 LCM error.
@@ -54,6 +58,8 @@ private:
 
     lcm_t *lcm_ = nullptr;
     std::deque<drake::lcmt_panda_command> commands_;
+    bool have_key_ = false;
+    uint8_t key_[32] = {};
     int64_t decode_errors_ = 0;
 };
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "hrc_auth.h"
 #include "lcm_io.h"
 #include "messages.h"
 #include "options.h"
@@ -45,7 +46,7 @@ bool publish_state(Simulator &sim, LcmIo &io, const Options &opt, Counters *c)
     bool ok = true;
     for (const PlayedFrame &f : frames) {
         hrc::lcmt_human_skeleton m;
-        fill_skeleton(f, opt.source_id, sim.utime(), &m);
+        fill_skeleton(f, opt.source_id, opt.cell_id, sim.utime(), &m);
         ok = io.publish_skeleton(m) && ok;
         c->skeletons++;
     }
@@ -226,6 +227,15 @@ int main(int argc, char **argv)
         return 2;
     }
     LcmIo io;
+    if (!opt.key_file.empty()) {
+        uint8_t key[HRC_AUTH_KEY_SIZE];
+        char why[300];
+        if (hrc_auth_load_key(opt.key_file.c_str(), key, why, sizeof why) != 0) {
+            std::fprintf(stderr, "hostsim: %s\n", why);
+            return 2;
+        }
+        io.set_key(key);
+    }
     if (!io.open(opt.lcm_url, &err)) {
         std::fprintf(stderr, "hostsim: %s\n", err.c_str());
         return 1;

@@ -79,11 +79,13 @@ void fill_truth(const Simulator &sim, hrc::lcmt_sim_truth *out)
     out->commands_rejected = static_cast<int32_t>(sim.commands_rejected());
 }
 
-void fill_skeleton(const PlayedFrame &f, int32_t source_id, int64_t publish_utime, hrc::lcmt_human_skeleton *out)
+void fill_skeleton(const PlayedFrame &f, int32_t source_id, int32_t cell_id, int64_t publish_utime,
+                   hrc::lcmt_human_skeleton *out)
 {
     out->utime = publish_utime;
     out->seq = f.seq;
     out->source_id = source_id;
+    out->cell_id = cell_id;
     out->sensor_utime = f.capture_utime;
     for (int j = 0; j < kNumSkelJoints; j++) {
         for (int i = 0; i < 3; i++) {
@@ -92,6 +94,9 @@ void fill_skeleton(const PlayedFrame &f, int32_t source_id, int64_t publish_utim
         out->joint_valid[j] = f.frame.joint_valid[static_cast<size_t>(j)] ? 1 : 0;
     }
     out->valid = f.frame.valid ? 1 : 0;
+    for (int i = 0; i < 32; i++) {
+        out->auth_tag[i] = 0; // written by LcmIo::publish_skeleton after encoding
+    }
     out->crc32 = 0;
 }
 

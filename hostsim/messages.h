@@ -19,7 +19,8 @@ void fill_truth(const Simulator &sim, hrc::lcmt_sim_truth *out);
 
 // HUMAN_SKELETON for a played frame, published at publish_utime [us]; crc32 = 0 (the
 // sender stamps the encoded bytes, lcm_io.cpp).
-void fill_skeleton(const PlayedFrame &f, int32_t source_id, int64_t publish_utime, hrc::lcmt_human_skeleton *out);
+void fill_skeleton(const PlayedFrame &f, int32_t source_id, int32_t cell_id, int64_t publish_utime,
+                   hrc::lcmt_human_skeleton *out);
 
 // PANDA_COMMAND to a servo command (array sizes kept as sent, so the servo can refuse).
 JointCommand command_from_lcm(const drake::lcmt_panda_command &m);

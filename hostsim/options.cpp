@@ -31,6 +31,9 @@ void print_usage(FILE *f)
                  "  --seed N              seed for jitter and dropouts (default 1)\n"
                  "  --q0 Q1,...,Q7        initial joint positions [rad] (default 0,-0.3,0,-2.2,0,2.0,0.7854)\n"
                  "  --source-id N         HUMAN_SKELETON source_id (default 1 = SOURCE_HOSTSIM)\n"
+                 "  --cell-id N           HUMAN_SKELETON cell_id: the cell it is addressed to (default 1)\n"
+                 "  --key FILE            the cell's key (64 hex digits, mode 600): sign every\n"
+                 "                        HUMAN_SKELETON with HMAC-SHA256 (default: unsigned)\n"
                  "  --timeout S           lockstep: wall time to wait for a command (default 2)\n"
                  "  --start-timeout S     lockstep: wall time to wait for the first command (default 10)\n"
                  "  --lcm-url URL         LCM provider, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's)\n"
@@ -123,7 +126,7 @@ bool parse_options(int argc, char **argv, Options *o, std::string *err)
         static const char *const with_value[] = {
             "--urdf", "--trace", "--cell", "--phase-offset", "--duration", "--period", "--skeleton-rate",
             "--jitter", "--dropout", "--seed", "--q0", "--control-mode", "--timeout", "--start-timeout",
-            "--lcm-url", "--source-id",
+            "--lcm-url", "--source-id", "--cell-id", "--key",
         };
         bool known = false;
         for (const char *k : with_value) {
@@ -175,6 +178,14 @@ bool parse_options(int argc, char **argv, Options *o, std::string *err)
                 *err = "--source-id: expected a non-negative integer, got '" + v + "'";
             }
             o->source_id = static_cast<int32_t>(x);
+        } else if (a == "--cell-id") {
+            ok = number(a, v, 0.0, false, 2147483647.0, false, &x, err) && (x == std::floor(x));
+            if (!ok && err->empty()) {
+                *err = "--cell-id: expected a non-negative integer, got '" + v + "'";
+            }
+            o->cell_id = static_cast<int32_t>(x);
+        } else if (a == "--key") {
+            o->key_file = v;
         } else if (a == "--seed") {
             ok = to_u64(v, &o->seed);
             if (!ok) {

@@ -30,6 +30,8 @@ struct Options {
     double timeout = 2.0;        // [s] wall: lockstep wait for a command before giving up
     double start_timeout = 10.0; // [s] wall: wait for the first command (status 0 re-sent every 0.2 s)
     int32_t source_id = 1;       // HUMAN_SKELETON source_id (SOURCE_HOSTSIM)
+    int32_t cell_id = 1;         // HUMAN_SKELETON cell_id: the cell (fw_host --cell-id) it is for
+    std::string key_file;        // the cell's key: sign HUMAN_SKELETON (HMAC-SHA256); "" = unsigned
     bool help = false;
 };
 

@@ -20,7 +20,7 @@ LCMTYPES_GEN_C := $(patsubst lcmtypes/%.lcm,$(LCMTYPES_DIR)/c/%.c,$(LCM_DEFS))
 LCMTYPES_INC   := -I$(LCMTYPES_DIR)/c -I$(LCMTYPES_DIR)/cpp -Ilcmtypes
 LCMTYPES_LIB      := $(LCMTYPES_DIR)/liblcmtypes.a
 LCMTYPES_ASAN_LIB := $(LCMTYPES_DIR)/liblcmtypes-asan.a
-LCM_LIBS       := -llcm
+LCM_LIBS       := -llcm -lsodium
 
 # Generated C is lcm-gen's, so it gets -Wall -Wextra but not the firmware's full set.
 LCMTYPES_CFLAGS := -std=c11 -O2 -g -Wall -Wextra -Werror -Wno-unused-parameter -ffp-contract=off \
@@ -38,9 +38,9 @@ $(LCMTYPES_STAMP): $(LCM_DEFS)
 $(LCMTYPES_GEN_C): $(LCMTYPES_STAMP) ;
 
 LCMTYPES_OBJS      := $(patsubst $(LCMTYPES_DIR)/c/%.c,$(LCMTYPES_DIR)/obj/host/%.o,$(LCMTYPES_GEN_C)) \
-                      $(LCMTYPES_DIR)/obj/host/hrc_crc.o
+                      $(LCMTYPES_DIR)/obj/host/hrc_crc.o $(LCMTYPES_DIR)/obj/host/hrc_auth.o
 LCMTYPES_ASAN_OBJS := $(patsubst $(LCMTYPES_DIR)/c/%.c,$(LCMTYPES_DIR)/obj/asan/%.o,$(LCMTYPES_GEN_C)) \
-                      $(LCMTYPES_DIR)/obj/asan/hrc_crc.o
+                      $(LCMTYPES_DIR)/obj/asan/hrc_crc.o $(LCMTYPES_DIR)/obj/asan/hrc_auth.o
 
 $(LCMTYPES_DIR)/obj/host/%.o: $(LCMTYPES_DIR)/c/%.c $(LCMTYPES_STAMP)
 	@mkdir -p $(@D)
@@ -52,13 +52,13 @@ $(LCMTYPES_DIR)/obj/asan/%.o: $(LCMTYPES_DIR)/c/%.c $(LCMTYPES_STAMP)
 	@echo "  CC  [lcm asan] $<"
 	$(Q)$(CC) $(LCMTYPES_CFLAGS) $(SAN_FLAGS) -c $< -o $@
 
-# The crc32 helper gets the firmware's strict warning set.
-$(LCMTYPES_DIR)/obj/host/hrc_crc.o: lcmtypes/hrc_crc.c lcmtypes/hrc_crc.h
+# The crc32 and authentication helpers get the firmware's strict warning set.
+$(LCMTYPES_DIR)/obj/host/hrc_%.o: lcmtypes/hrc_%.c lcmtypes/hrc_%.h lcmtypes/hrc_crc.h
 	@mkdir -p $(@D)
 	@echo "  CC  [lcm] $<"
 	$(Q)$(CC) $(FW_CFLAGS) -Ilcmtypes -c $< -o $@
 
-$(LCMTYPES_DIR)/obj/asan/hrc_crc.o: lcmtypes/hrc_crc.c lcmtypes/hrc_crc.h
+$(LCMTYPES_DIR)/obj/asan/hrc_%.o: lcmtypes/hrc_%.c lcmtypes/hrc_%.h lcmtypes/hrc_crc.h
 	@mkdir -p $(@D)
 	@echo "  CC  [lcm asan] $<"
 	$(Q)$(CC) $(FW_CFLAGS) $(SAN_FLAGS) -Ilcmtypes -c $< -o $@

@@ -13,6 +13,7 @@ PACKAGES=(
   libeigen3-dev                         # reference linear algebra in tests and benchmarks
   libode-dev                            # host simulator physics
   liblcm-dev liblcm-bin                 # LCM transport, lcm-gen, lcm-logger
+  libsodium-dev                         # HMAC-SHA256 of the safety inputs (lcmtypes/hrc_auth.c)
   libccd-dev                            # simulator ground-truth distances (GJK/EPA)
   libcmocka-dev                         # unit-test framework
   liburdfdom-dev                        # URDF parsing (hostsim, URDF test)

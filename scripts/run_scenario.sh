@@ -6,6 +6,8 @@
 #   fw.lcmlog    the firmware's own flight record (every input with its verdict, every output;
 #                lossless by design: a drop is counted, recorded, and fails the run)
 #   run.lcmlog   the bus as lcm-logger saw it (the simulator's view, SIM_TRUTH included)
+#   cell.key     a fresh key for this run (mode 600, never committed): hostsim signs the
+#                skeleton stream with it, fw_host refuses frames without its HMAC tag
 #   scenario.ini, trace.csv, manifest.json, report/, SHA256SUMS, fw_host.log, hostsim.log
 # and ends with a one-line summary (lost=fw:N,bus:N: events missing from each log).
 #   MODE=lockstep (default): hostsim steps on each command, fw_host on the virtual clock
@@ -72,16 +74,18 @@ trap cleanup EXIT
 
 # The logger must not fall behind (UDP: a starved receiver drops): above-normal priority if root.
 NICE=(); [[ $(id -u) -eq 0 ]] && NICE=(nice -n -10)
+# The cell key of this run: 32 random bytes as 64 hex digits, readable by the owner only.
+(umask 077 && od -An -N32 -tx1 /dev/urandom | tr -d ' \n' > "$RUN_DIR/cell.key" && echo >> "$RUN_DIR/cell.key")
 "${NICE[@]}" lcm-logger --lcm-url="$URL" -q -f "$RUN_DIR/run.lcmlog" & pids+=($!)
-FW_ARGS=(--scenario "$SC_FILE" --lcm-url "$URL" --status-timeout 1.0 --record "$RUN_DIR/fw.lcmlog"
+FW_ARGS=(--scenario "$SC_FILE" --lcm-url "$URL" --status-timeout 1.0 --record "$RUN_DIR/fw.lcmlog" --key "$RUN_DIR/cell.key"
          --run-id "$run_uid" --git-commit "$commit")
 # shellcheck disable=SC2206
 [[ -n "${FW_HOST_ARGS:-}" ]] && FW_ARGS+=($FW_HOST_ARGS)
 [[ -n "${RUN_DURATION:-}" ]] && DURATION=$RUN_DURATION
-SIM_ARGS=(--lockstep)
+SIM_ARGS=(--lockstep --key "$RUN_DIR/cell.key")
 if [[ $MODE == free-run ]]; then
   FW_ARGS+=(--hal real --status-timeout 0.02)
-  SIM_ARGS=(--free-run)
+  SIM_ARGS=(--free-run --key "$RUN_DIR/cell.key")
 fi
 "$BUILD/bin/fw_host" "${FW_ARGS[@]}" > "$RUN_DIR/fw_host.log" 2>&1 & FW_PID=$!
 sleep 0.5
@@ -133,7 +137,7 @@ PY
 
 report_rc=0
 PYTHONPATH="tools:$BUILD/lcmtypes/python" "$VENV_PY" -m report "$RUN_DIR" --quiet > "$RUN_DIR/summary.txt" || report_rc=$?
-(cd "$RUN_DIR" && find . -type f ! -name SHA256SUMS -print0 | sort -z | xargs -0 sha256sum > SHA256SUMS)
+(cd "$RUN_DIR" && find . -type f ! -name SHA256SUMS ! -name cell.key -print0 | sort -z | xargs -0 sha256sum > SHA256SUMS)
 echo "run: $RUN_DIR"
 tail -n 1 "$RUN_DIR/summary.txt"
 if [[ $fw_rc -eq 3 || $report_rc -eq 3 ]]; then

@@ -46,7 +46,7 @@
 enum { EXIT_SAME = 0, EXIT_DIVERGED = 1, EXIT_USAGE = 2, EXIT_CORRUPT = 3, EXIT_INCOMPLETE = 4 };
 
 typedef struct {
-    const char *log_path, *scenario_path, *out_path;
+    const char *log_path, *scenario_path, *out_path, *key_path;
     int what_if, ignore_timing, crc_check, quiet;
     double period, skel_source; /* < 0: from the manifest */
     char dir_log[4096];
@@ -98,6 +98,8 @@ static void usage(FILE *f)
                "                        run whose manifest says hal = real)\n"
                "  --period S            control period override (default: the manifest's)\n"
                "  --skeleton-source N   expected skeleton source_id (default: the manifest's, else 1)\n"
+               "  --key FILE            the cell key of an authenticated run (default: cell.key next\n"
+               "                        to the record, as make run leaves it)\n"
                "  --no-crc-check        feed CRC-failing safety inputs as recorded (a flight record\n"
                "                        holds rejected inputs, so this is its default)\n"
                "  --quiet               no progress on stderr\n"
@@ -114,7 +116,7 @@ static int parse(int argc, char **argv, opts_t *o)
         {"quiet", no_argument, NULL, 'q'},         {"log", required_argument, NULL, 'l'},
         {"scenario", required_argument, NULL, 's'}, {"out", required_argument, NULL, 'o'},
         {"period", required_argument, NULL, 'p'},  {"skeleton-source", required_argument, NULL, 'k'},
-        {NULL, 0, NULL, 0},
+        {"key", required_argument, NULL, 'K'},     {NULL, 0, NULL, 0},
     };
     memset(o, 0, sizeof *o);
     o->crc_check = -1; /* default depends on the log kind */
@@ -134,6 +136,7 @@ static int parse(int argc, char **argv, opts_t *o)
         case 'l': o->log_path = optarg; break;
         case 's': o->scenario_path = optarg; break;
         case 'o': o->out_path = optarg; break;
+        case 'K': o->key_path = optarg; break;
         case 'p':
         case 'k':
             x = strtod(optarg, &end);
@@ -273,7 +276,35 @@ static int configure(replay_t *r)
     if (skel < 0.0) {
         skel = p.found ? (double)p.man.skeleton_source_id : 1.0;
     }
-    const int32_t task_source = p.found ? p.man.task_source_id : 2;
+    fwh_cfg_t checks;
+    fwh_cfg_default(&checks);
+    checks.skeleton_source = (int32_t)skel;
+    if (p.found) {
+        checks.task_source = p.man.task_source_id;
+        checks.cell_id = p.man.cell_id;
+        checks.seq_window = (uint32_t)p.man.seq_window;
+        checks.auth = (strcmp(p.man.auth, "hmac-sha256") == 0);
+    }
+    if (checks.auth || r->o.key_path != NULL) {
+        /* the run checked tags: the replay must check the same tags to take the same decisions */
+        char key_path[4200], kwhy[300];
+        if (r->o.key_path != NULL) {
+            snprintf(key_path, sizeof key_path, "%s", r->o.key_path);
+        } else {
+            snprintf(key_path, sizeof key_path, "%s", r->o.log_path);
+            char *slash = strrchr(key_path, '/');
+            snprintf(slash ? slash + 1 : key_path, sizeof key_path - (size_t)(slash ? slash + 1 - key_path : 0),
+                     "cell.key");
+        }
+        if (hrc_auth_load_key(key_path, checks.key, kwhy, sizeof kwhy) != 0) {
+            fprintf(stderr, "replay: error: the run authenticated its safety inputs: %s (give --key FILE)\n", kwhy);
+            if (p.found) {
+                hrc_lcmt_run_manifest_decode_cleanup(&p.man);
+            }
+            return -1;
+        }
+        checks.auth = true;
+    }
     if (r->o.scenario_path != NULL) {
         rc = fw_scenario_load(r->o.scenario_path, (fw_real)period, &sc, err);
     } else if (p.found) {
@@ -294,7 +325,7 @@ static int configure(replay_t *r)
     sc.ctrl.safety.human.T_W_S = fw_tf_identity(); /* as fw_host: skeleton messages are in W */
     const char *why = NULL;
     (void)fwh_hal_select("virtual");
-    if (fwh_init(&r->h, &sc, (int32_t)skel, task_source, &why) != 0) {
+    if (fwh_init(&r->h, &sc, &checks, &why) != 0) {
         fprintf(stderr, "replay: error: %s\n", why ? why : "controller refused the scenario");
         return -1;
     }

@@ -85,6 +85,21 @@ def _json_safe(v):
     return v
 
 
+def _run_manifest(tel_log):
+    """The RUN_MANIFEST of a flight record (its first event) as a dict without the scenario text,
+    or None."""
+    import lcm
+    from hrc import lcmt_run_manifest
+    for ev in lcm.EventLog(tel_log, "r"):
+        if ev.channel == "RUN_MANIFEST":
+            m = lcmt_run_manifest.decode(ev.data)
+            return {k: getattr(m, k) for k in ("run_id", "git_commit", "git_dirty", "scenario_path", "scenario_hash",
+                                               "trace_path", "trace_hash", "seed", "control_period", "cell_id",
+                                               "skeleton_source_id", "task_source_id", "seq_window", "auth", "hal")}
+        break
+    return None
+
+
 def summary_line(s, checks=()):
     c = "n/a" if s["completed"] is None else ("yes" if s["completed"] else "no")
     t = s["t_complete_s"] if s["completed"] else s["t_end_s"]
@@ -92,6 +107,9 @@ def summary_line(s, checks=()):
     line = f"completed={c} t={t:.3f} s stops={s['stops']} d_min_true={'n/a' if not math.isfinite(d) else f'{d:.4f}'} m"
     if checks:
         line += " lost=" + ",".join(f"{role}:{ch.lost}" for role, ch in checks)
+    man = s.get("run_manifest") or {}
+    if man.get("auth", "").startswith("none"):
+        line += " auth=OFF(--insecure-no-auth)"  # a development run: a reviewer must see it
     return line
 
 
@@ -112,6 +130,7 @@ def main(argv=None):
     say(f"wrote {len(made)} plots")
     s = metrics.summarize(run, cfg)
     s["records"] = {role: c.as_dict() for role, c in checks}
+    s["run_manifest"] = _run_manifest(tel_log)
     with open(os.path.join(out, "summary.json"), "w", encoding="utf-8") as f:
         json.dump(_json_safe(s), f, indent=1, allow_nan=False)
     tabs = page.tables(s)
@@ -120,6 +139,8 @@ def main(argv=None):
         title += f" ({sc['scenario.name']})"
     record_notes = [("Record complete: " if (c.lost == 0 and c.finished) else "RECORD INCOMPLETE: ") + c.line()
                     for _, c in checks]
+    if (s["run_manifest"] or {}).get("auth", "").startswith("none"):
+        record_notes.append("SAFETY INPUTS NOT AUTHENTICATED: fw_host ran with --insecure-no-auth (development only).")
     notes = record_notes + [
         f"Telemetry from {tel_log}; SIM_TRUTH from {truth_log or tel_log}; scenario "
         f"{scenario or '(none: design defaults)'}; {len(run)} ticks of {s['period_s']:g} s.",
@@ -129,7 +150,7 @@ def main(argv=None):
     with open(os.path.join(out, "report.html"), "w", encoding="utf-8") as f:
         f.write(page.html_page(title, tabs, made, notes))
     write_manifest(os.path.join(out, "manifest.json"), tel_log, scenario, run, s, cfg,
-                   records={role: c.as_dict() for role, c in checks}, truth_log=truth_log)
+                   records={role: c.as_dict() for role, c in checks}, truth_log=truth_log, run_manifest=s["run_manifest"])
     write_sums(out)
     say(f"wrote {out}/report.html")
     print(summary_line(s, checks))

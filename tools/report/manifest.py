@@ -25,7 +25,7 @@ def _git(args):
         return None
 
 
-def write_manifest(path, log, scenario, run, s, cfg, records=None, truth_log=None):
+def write_manifest(path, log, scenario, run, s, cfg, records=None, truth_log=None, run_manifest=None):
     tel = run.tel
     m = {
         "tool": "report",
@@ -35,6 +35,7 @@ def write_manifest(path, log, scenario, run, s, cfg, records=None, truth_log=Non
         "truth_log": ({"path": os.path.abspath(truth_log), "bytes": os.path.getsize(truth_log),
                        "sha256": sha256(truth_log)} if truth_log else None),
         "records": records or {},
+        "run_manifest": run_manifest,
         "scenario": ({"path": os.path.abspath(scenario), "sha256": sha256(scenario)} if scenario else None),
         "scenario_id": int(tel["scenario"][0]) if len(run) else None,
         "ticks": len(run), "period_s": s["period_s"],

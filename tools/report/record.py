@@ -3,6 +3,7 @@ lcm-logger for the bus) into a directory laid out like a make-run directory:
 
     DIR/fw.lcmlog    fw_host's flight record (always complete, or fw_host exits 3)
     DIR/run.lcmlog   the bus as lcm-logger saw it (with bus=True)
+    DIR/cell.key     the run's key (hostsim signs the skeletons, fw_host checks the tags)
 
     python -m report.record --out DIR [--scenario FILE] [--trace CSV] [--duration S] [--port N] [--bus]
 
@@ -12,6 +13,7 @@ Used by the tests; handy by hand. There is no retry: the flight record is lossle
 
 import argparse
 import os
+import secrets
 import signal
 import subprocess
 import sys
@@ -30,6 +32,13 @@ def binaries(root="."):
             os.environ.get("HOSTSIM_BIN_PATH", os.path.join(build, "bin", "hostsim")))
 
 
+def write_key(path):
+    """A fresh cell key as make run writes it: 64 hex digits, mode 600."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+    with os.fdopen(fd, "w") as f:
+        f.write(secrets.token_hex(32) + "\n")
+
+
 def _stop(p):
     """SIGTERM and wait; returns the exit status."""
     if p.poll() is None:
@@ -42,10 +51,20 @@ def _stop(p):
 
 
 def record(out_dir, port, scenario="data/scenarios/s4.ini", trace="data/traces/reach_withdraw.csv", duration=3.0,
-           root=".", timeout=120.0, bus=False, fw_args=(), sim_args=()):
-    """One run into out_dir; returns (hostsim exit status, fw_host exit status, fw_host stderr)."""
+           root=".", timeout=120.0, bus=False, fw_args=(), sim_args=(), key_file=None):
+    """One run into out_dir; returns (hostsim exit status, fw_host exit status, fw_host stderr).
+    key_file: the cell key to use (copied to out_dir/cell.key); default a fresh one."""
     fw_host, hostsim = binaries(root)
     os.makedirs(out_dir, exist_ok=True)
+    key = os.path.join(out_dir, "cell.key")
+    if key_file:
+        with open(key_file) as f:
+            text = f.read()
+        fd = os.open(key, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+    else:
+        write_key(key)
     url = f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=4194304"
     logger = None
     fw_err = os.path.join(out_dir, "fw_host.log")
@@ -56,11 +75,11 @@ def record(out_dir, port, scenario="data/scenarios/s4.ini", trace="data/traces/r
             time.sleep(0.3)
         with open(fw_err, "w") as err:
             fw = subprocess.Popen([fw_host, "--scenario", scenario, "--lcm-url", url, "--status-timeout", "1.0",
-                                   "--record", os.path.join(out_dir, "fw.lcmlog"), *fw_args],
+                                   "--record", os.path.join(out_dir, "fw.lcmlog"), "--key", key, *fw_args],
                                   stdout=subprocess.DEVNULL, stderr=err, cwd=root)
             time.sleep(0.3)
             sim = subprocess.run([hostsim, "--lockstep", "--trace", trace, "--duration", str(duration), "--q0", Q0,
-                                  "--lcm-url", url, *sim_args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                  "--lcm-url", url, "--key", key, *sim_args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                  timeout=timeout, cwd=root)
             fw_rc = _stop(fw)
     finally:

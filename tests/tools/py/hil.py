@@ -22,30 +22,16 @@ def url():
     return f"udpm://239.255.76.67:{random.randint(7200, 7699)}?ttl=0&recv_buf_size=4194304"
 
 
-def run_lockstep(tmp, scenario="data/scenarios/s4.ini", trace="data/traces/reach_withdraw.csv", duration=12.0):
-    """One lockstep run; returns the log path."""
-    u = url()
-    log = os.path.join(str(tmp), f"run-{random.randint(0, 1 << 30)}.lcmlog")
-    procs = []
-    try:
-        # the logger must not fall behind (UDP: a starved receiver drops): above-normal priority
-        nice = ["nice", "-n", "-10"] if os.geteuid() == 0 else []
-        procs.append(subprocess.Popen(nice + ["lcm-logger", f"--lcm-url={u}", "-q", "-f", log]))
-        time.sleep(0.3)
-        procs.append(subprocess.Popen([os.path.join(BUILD, "bin", "fw_host"), "--scenario", scenario, "--lcm-url", u,
-                                       "--quiet", "--status-timeout", "1.0"], cwd=ROOT))
-        time.sleep(0.3)
-        sim = subprocess.run([os.path.join(BUILD, "bin", "hostsim"), "--lockstep", "--duration", str(duration),
-                              "--q0", Q0, "--trace", trace, "--lcm-url", u], cwd=ROOT, capture_output=True,
-                             text=True, timeout=120)
-        assert sim.returncode == 0, sim.stderr
-        time.sleep(0.3)
-    finally:
-        for p in reversed(procs):
-            p.terminate()
-        for p in procs:
-            p.wait(timeout=10)
-    return log
+def run_lockstep(tmp, scenario="data/scenarios/s4.ini", trace="data/traces/reach_withdraw.csv", duration=12.0,
+                 key_file=None):
+    """One lockstep run into a fresh directory of tmp (fw.lcmlog: fw_host's flight record,
+    run.lcmlog: the bus, cell.key: key_file's key or a fresh one); returns the directory."""
+    from report import record
+    d = os.path.join(str(tmp), f"run-{random.randint(0, 1 << 30)}")
+    sim_rc, fw_rc, err = record.record(d, random.randint(7200, 7699), scenario=scenario, trace=trace,
+                                       duration=duration, root=ROOT, bus=True, key_file=key_file)
+    assert sim_rc == 0 and fw_rc == 0, err
+    return d
 
 
 def read_log(path):

@@ -1,8 +1,9 @@
-"""Host-in-the-loop (issue 7): a lockstep S4 run through hostsim and fw_host over LCM shows
-TRACK -> HOLD -> RECOVERY -> TRACK and reaches the target; two runs give identical logs; the
-firmware's distance is conservative against the simulator's true clearance."""
+"""Host-in-the-loop: a lockstep S4 run through hostsim and fw_host over LCM shows
+TRACK -> HOLD -> RECOVERY -> TRACK and reaches the target; two runs give identical flight
+records; the firmware's distance is conservative against the simulator's true clearance."""
 
 import math
+import os
 
 import pytest
 
@@ -16,11 +17,15 @@ MODES = ["INIT", "TRACK", "CAUTION", "HOLD", "RECOVERY", "FAULT"]
 @pytest.fixture(scope="module")
 def two_runs(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("hil")
-    return read_log(run_lockstep(tmp)), read_log(run_lockstep(tmp))
+    first = run_lockstep(tmp)
+    runs = [first, run_lockstep(tmp, key_file=os.path.join(first, "cell.key"))]  # the same cell key
+    fw = [read_log(os.path.join(d, "fw.lcmlog")) for d in runs]
+    bus = [read_log(os.path.join(d, "run.lcmlog")) for d in runs]
+    return fw[0], fw[1], bus[0], bus[1]
 
 
 def test_s4_goes_track_hold_recovery_track_and_reaches_the_target(two_runs):
-    log, _ = two_runs
+    log = two_runs[0]
     tel = [lcmt_fw_telemetry.decode(b) for b in log["FW_TELEMETRY"]]
     assert len(tel) >= 11000
     seq = [MODES[tel[0].mode]]
@@ -39,19 +44,20 @@ def test_s4_goes_track_hold_recovery_track_and_reaches_the_target(two_runs):
     assert math.dist(last.p_W_tcp, goal) <= 0.05
 
 
-def test_two_lockstep_runs_give_identical_logs(two_runs):
-    a, b = two_runs
+def test_two_lockstep_runs_give_identical_flight_records(two_runs):
+    a, b = two_runs[:2]
     assert set(a) == set(b)
-    for channel in a:
+    # every input, verdict and output, byte for byte; the recorder's own messages carry the wall
+    # clock (and the manifest the command line) and are not compared
+    for channel in set(a) - {"RECORD_STATUS", "RUN_MANIFEST"}:
         assert len(a[channel]) == len(b[channel]), channel
-        assert a[channel] == b[channel], f"{channel} differs"  # message bytes (the log's own
-        # event stamps are wall clock and not compared)
+        assert a[channel] == b[channel], f"{channel} differs"
 
 
 def test_the_firmware_distance_is_never_above_the_true_clearance_plus_1mm(two_runs):
-    log, _ = two_runs
+    log, bus = two_runs[0], two_runs[2]
     truth = {}
-    for raw in log["SIM_TRUTH"]:
+    for raw in bus["SIM_TRUTH"]:
         t = lcmt_sim_truth.decode(raw)
         truth[t.utime] = t.min_distance
     checked = 0

@@ -21,7 +21,8 @@ _BUILD = os.path.join(ROOT, os.environ.get("FW_BUILD", "build"))
 sys.path.insert(0, os.path.abspath(os.environ.get("LCMTYPES_PY", os.path.join(_BUILD, "lcmtypes", "python"))))
 SCEN = os.path.join(ROOT, "data", "scenarios", "s4.ini")
 HDR = struct.Struct(">IqqII")  # sync, event number, timestamp, channel length, data length
-WRITER_CHANNELS = ("RUN_MANIFEST", "RECORD_STATUS")  # written by the recorder, not counted in record_seq
+WRITER_CHANNELS = ("RUN_MANIFEST", "RECORD_STATUS")
+RUN_KEY = [None]  # the fixture's record path, for its key  # written by the recorder, not counted in record_seq
 
 
 def replay_bin():
@@ -52,6 +53,7 @@ def run_dir(tmp_path_factory):
     sim_rc, fw_rc, err = record.record(d, 7400 + os.getpid() % 200 * 3, root=ROOT, duration=3.0, bus=True)
     assert sim_rc == 0 and fw_rc == 0, err
     path = os.path.join(d, "fw.lcmlog")
+    RUN_KEY[0] = path
     with open(path, "rb") as f:
         data = f.read()
     return d, path, data, events(data)
@@ -67,6 +69,10 @@ def damaged(tmp_path, data, pos, value=None, cut=None, remove=None):
         del b[remove[0]:remove[1]]
     p = tmp_path / "bad.lcmlog"
     p.write_bytes(bytes(b))
+    key = tmp_path / "cell.key"  # the run's key next to the record, as make run leaves it
+    if not key.exists():
+        key.write_text(open(os.path.join(os.path.dirname(RUN_KEY[0]), "cell.key")).read())
+        os.chmod(key, 0o600)
     return str(p)
 
 
@@ -198,9 +204,10 @@ def test_what_if_writes_the_recorded_inputs_and_new_outputs_that_replay_identica
     assert len(tels) == sum(1 for e in evs if e[1] == "FW_TELEMETRY")
     assert {t.scenario for t in tels} == {3}
     # the what-if log is a bus-style log: it replays with s3, and differs with s4
-    rc_cmp, _ = run_replay("--log", new, "--scenario", SCEN, "--quiet")
+    key = os.path.join(os.path.dirname(path), "cell.key")
+    rc_cmp, _ = run_replay("--log", new, "--scenario", SCEN, "--key", key, "--quiet")
     assert rc_cmp == 1
-    rc2, out2 = run_replay("--log", new, "--scenario", other, "--quiet")
+    rc2, out2 = run_replay("--log", new, "--scenario", other, "--key", key, "--quiet")
     assert rc2 == 0 and out2.startswith("identical:"), out2
 
 

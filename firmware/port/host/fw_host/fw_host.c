@@ -47,8 +47,9 @@ static void on_signal(int sig)
 }
 
 typedef struct {
-    const char *scenario, *url, *record, *run_id, *git_commit, *hal;
-    double period, status_timeout, idle_exit, startup_timeout, skel_source;
+    const char *scenario, *url, *record, *run_id, *git_commit, *hal, *key;
+    double period, status_timeout, idle_exit, startup_timeout, skel_source, cell_id, seq_window;
+    int insecure;
     long record_ring, record_stall_ms;
     int rt_priority, cpu, quiet;
 } opts_t;
@@ -146,6 +147,12 @@ static void usage(FILE *f)
             "usage: fw_host --scenario FILE [options]\n"
             "\n"
             "  --scenario FILE        scenario INI (data/scenarios/*.ini)\n"
+            "  --key FILE             the cell's key (64 hex digits, mode 600): HUMAN_SKELETON and\n"
+            "                         TASK_COMMAND must carry its HMAC-SHA256 tag\n"
+            "  --insecure-no-auth     development only: accept untagged safety inputs (stated in the\n"
+            "                         manifest and at exit); without it, --key is required\n"
+            "  --cell-id N            this cell's id: safety inputs must be addressed to it (default 1)\n"
+            "  --seq-window N         largest accepted sequence step of a safety input (default %u)\n"
             "  --record FILE          write the flight record (LCM event log) to FILE\n"
             "  --record-ring BYTES    record ring size, a power of two (default %u)\n"
             "  --run-id ID            run id for the manifest (make run sets it)\n"
@@ -164,7 +171,7 @@ static void usage(FILE *f)
             "\n"
             "Exit status: 0 clean, 1 no robot or bus failure, 2 usage or scenario error,\n"
             "3 flight record incomplete (drops or write errors).\n",
-            FWH_RECORD_RING_DEFAULT);
+            FWH_SEQ_WINDOW_DEFAULT, FWH_RECORD_RING_DEFAULT);
 }
 
 static int num_arg(const char *name, const char *v, double *out)
@@ -190,13 +197,17 @@ static int parse(int argc, char **argv, opts_t *o)
         {"record", required_argument, NULL, 'r'},   {"record-ring", required_argument, NULL, 'R'},
         {"record-stall-ms", required_argument, NULL, 'S'}, {"run-id", required_argument, NULL, 'I'},
         {"git-commit", required_argument, NULL, 'g'}, {"rt-priority", required_argument, NULL, 'P'},
-        {"cpu", required_argument, NULL, 'c'},      {NULL, 0, NULL, 0},
+        {"cpu", required_argument, NULL, 'c'},      {"key", required_argument, NULL, 'K'},
+        {"insecure-no-auth", no_argument, NULL, 'N'}, {"cell-id", required_argument, NULL, 'C'},
+        {"seq-window", required_argument, NULL, 'W'}, {NULL, 0, NULL, 0},
     };
     memset(o, 0, sizeof *o);
     o->status_timeout = 0.02;
     o->idle_exit = 2.0;
     o->startup_timeout = 60.0;
     o->skel_source = 1.0;
+    o->cell_id = 1.0;
+    o->seq_window = (double)FWH_SEQ_WINDOW_DEFAULT;
     o->record_ring = (long)FWH_RECORD_RING_DEFAULT;
     o->run_id = "";
     o->git_commit = "unknown";
@@ -242,6 +253,10 @@ static int parse(int argc, char **argv, opts_t *o)
             }
             break;
         case 'c': rc = num_arg(name, optarg, &x); o->cpu = (int)x; break;
+        case 'K': o->key = optarg; break;
+        case 'N': o->insecure = 1; break;
+        case 'C': rc = num_arg(name, optarg, &o->cell_id); break;
+        case 'W': rc = num_arg(name, optarg, &o->seq_window); break;
         default:
             fprintf(stderr, "fw_host: unknown option or missing value: \"%s\"\n", argv[optind - 1]);
             rc = -1;
@@ -262,24 +277,47 @@ static int parse(int argc, char **argv, opts_t *o)
         usage(stderr);
         return -1;
     }
+    if (o->key == NULL && !o->insecure) {
+        fprintf(stderr, "fw_host: --key FILE is required (the safety inputs are authenticated); "
+                        "--insecure-no-auth runs without, for development only\n");
+        return -1;
+    }
+    if (o->key != NULL && o->insecure) {
+        fprintf(stderr, "fw_host: --key and --insecure-no-auth exclude each other\n");
+        return -1;
+    }
+    if (!(o->seq_window >= 1.0 && o->seq_window <= 1e6) || !(o->cell_id <= 2147483647.0)) {
+        fprintf(stderr, "fw_host: --seq-window is 1..1000000 frames, --cell-id 0..2147483647\n");
+        return -1;
+    }
     if (o->rt_priority < 0) {
         o->rt_priority = (strcmp(o->hal, "real") == 0) ? 80 : 0;
     }
     return 0;
 }
 
+/* "<kind> accepted N, rejected crc N malformed N ..." for every reason. */
+static void print_kind(const fwh_t *h, const char *name, fwh_input_t kind)
+{
+    fprintf(stderr, "%s accepted %u, rejected", name, fwh_count(h, kind, FWH_REASON_ACCEPTED));
+    for (unsigned r = 1u; r < FWH_REASON_COUNT; r++) {
+        fprintf(stderr, " %s %u", fwh_reason_name((fwh_reason_t)r), fwh_count(h, kind, (fwh_reason_t)r));
+    }
+}
+
 static void print_counts(const app_t *a)
 {
     const fwh_t *h = &a->h;
-    fprintf(stderr, "fw_host: ticks %u (without status %u), status accepted %u rejected %u; skeleton accepted %u, rejected",
-            h->ctrl.tick, fwh_count(h, FWH_INPUT_OWN_TICK, FWH_REASON_ACCEPTED),
-            fwh_count(h, FWH_INPUT_STATUS, FWH_REASON_ACCEPTED), fwh_rejected(h, FWH_INPUT_STATUS),
-            fwh_count(h, FWH_INPUT_SKELETON, FWH_REASON_ACCEPTED));
-    for (unsigned r = 1u; r < FWH_REASON_COUNT; r++) {
-        fprintf(stderr, " %s %u", fwh_reason_name((fwh_reason_t)r), fwh_count(h, FWH_INPUT_SKELETON, (fwh_reason_t)r));
-    }
-    fprintf(stderr, "; task accepted %u rejected %u\n", fwh_count(h, FWH_INPUT_TASK, FWH_REASON_ACCEPTED),
-            fwh_rejected(h, FWH_INPUT_TASK));
+    fprintf(stderr, "fw_host: ticks %u (without status %u), status accepted %u rejected %u; ", h->ctrl.tick,
+            fwh_count(h, FWH_INPUT_OWN_TICK, FWH_REASON_ACCEPTED), fwh_count(h, FWH_INPUT_STATUS, FWH_REASON_ACCEPTED),
+            fwh_rejected(h, FWH_INPUT_STATUS));
+    print_kind(h, "skeleton", FWH_INPUT_SKELETON);
+    fprintf(stderr, "; ");
+    print_kind(h, "task", FWH_INPUT_TASK);
+    fprintf(stderr, "\nfw_host: ");
+    print_kind(h, "status", FWH_INPUT_STATUS);
+    fprintf(stderr, "\nfw_host: safety inputs %s\n",
+            h->cfg.auth ? "authenticated (HMAC-SHA256)" : "NOT authenticated (--insecure-no-auth)");
 }
 
 /* Manifest: on the bus once, and the record's first event. */
@@ -287,8 +325,7 @@ static int start_record(app_t *a, const opts_t *o, const fw_scenario_t *sc, int 
 {
     const size_t n_commit = strlen(o->git_commit);
     const int dirty = (n_commit > 6u) && (strcmp(o->git_commit + n_commit - 6u, "-dirty") == 0);
-    const fwh_manifest_in_t mi = {o->run_id, o->git_commit, dirty, o->scenario, sc, (int32_t)o->skel_source, 2,
-                                  o->hal, argc, argv};
+    const fwh_manifest_in_t mi = {o->run_id, o->git_commit, dirty, o->scenario, sc, &a->h.cfg, o->hal, argc, argv};
     uint8_t *man = NULL;
     const char *why = NULL;
     const int n = fwh_manifest_encode(&mi, &man, &why);
@@ -360,7 +397,23 @@ int main(int argc, char **argv)
     sc.ctrl.safety.human.T_W_S = fw_tf_identity();
     static app_t a;
     const char *why = NULL;
-    if (fwh_init(&a.h, &sc, (int32_t)o.skel_source, 2, &why) != 0) {
+    fwh_cfg_t checks;
+    fwh_cfg_default(&checks);
+    checks.skeleton_source = (int32_t)o.skel_source;
+    checks.cell_id = (int32_t)o.cell_id;
+    checks.seq_window = (uint32_t)o.seq_window;
+    if (o.key != NULL) {
+        char kwhy[300];
+        if (hrc_auth_load_key(o.key, checks.key, kwhy, sizeof kwhy) != 0) {
+            fprintf(stderr, "fw_host: %s\n", kwhy);
+            return 2;
+        }
+        checks.auth = true;
+    } else {
+        fprintf(stderr, "fw_host: WARNING: --insecure-no-auth: safety inputs are NOT authenticated "
+                        "(anyone on the bus can send a skeleton that releases a hold)\n");
+    }
+    if (fwh_init(&a.h, &sc, &checks, &why) != 0) {
         fprintf(stderr, "fw_host: %s: %s\n", o.scenario, why ? why : "controller refused the scenario");
         return 2;
     }

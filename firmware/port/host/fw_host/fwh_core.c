@@ -36,15 +36,28 @@ const char *fwh_reason_name(fwh_reason_t r)
     }
 }
 
-int fwh_init(fwh_t *h, const fw_scenario_t *sc, int32_t skeleton_source, int32_t task_source, const char **why)
+void fwh_cfg_default(fwh_cfg_t *cfg)
+{
+    memset(cfg, 0, sizeof *cfg);
+    cfg->skeleton_source = 1;
+    cfg->task_source = 2;
+    cfg->cell_id = 1;
+    cfg->auth = false;
+    cfg->seq_window = FWH_SEQ_WINDOW_DEFAULT;
+}
+
+int fwh_init(fwh_t *h, const fw_scenario_t *sc, const fwh_cfg_t *cfg, const char **why)
 {
     memset(h, 0, sizeof *h);
     h->sc = *sc;
-    h->skeleton_source = skeleton_source;
-    h->task_source = task_source;
-    h->skel_last_seq = -1;
-    h->task_last_seq = -1;
+    h->cfg = *cfg;
+    h->skel_seq.last = -1;
+    h->task_seq.last = -1;
     h->last_utime = -1;
+    if (cfg->seq_window < 1u) {
+        *why = "the sequence window must be at least 1 frame";
+        return -1;
+    }
     return (fw_ctrl_init(&h->ctrl, &h->sc.ctrl, why) == FW_OK) ? 0 : -1;
 }
 
@@ -74,37 +87,81 @@ uint32_t fwh_rejected(const fwh_t *h, fwh_input_t kind)
     return n;
 }
 
-/* The black-channel checks shared by both protected types after decoding: source, sequence. */
-static fwh_reason_t guard_seq(int64_t last_seq, int32_t source, int32_t expected, int64_t seq)
+/* Checks 1-2 on the raw bytes: CRC (the channel), then the tag (an attacker). */
+static fwh_reason_t guard_bytes(const fwh_t *h, const uint8_t *data, size_t len)
 {
-    if (source != expected) {
-        return FWH_REASON_FOREIGN;
+    if (hrc_crc_check(data, len) != HRC_CRC_OK) {
+        return FWH_REASON_CRC;
     }
-    if (seq == last_seq) {
-        return FWH_REASON_REPEATED;
-    }
-    if (seq < last_seq) {
-        return FWH_REASON_REORDERED;
+    if (h->cfg.auth && hrc_auth_check(data, len, h->cfg.key) != HRC_AUTH_OK) {
+        return FWH_REASON_AUTH;
     }
     return FWH_REASON_ACCEPTED;
 }
 
+/* Checks 4-5: addressing and source. */
+static fwh_reason_t guard_origin(int32_t cell_id, int32_t cell_expected, int32_t source, int32_t source_expected)
+{
+    if (cell_id != cell_expected) {
+        return FWH_REASON_ADDRESS;
+    }
+    return (source != source_expected) ? FWH_REASON_FOREIGN : FWH_REASON_ACCEPTED;
+}
+
+/* Check 7, after 1-6 passed: the sequence against the last accepted, with the window and the
+ * re-synchronisation of a source that really restarted or jumped. Updates st on acceptance. */
+static fwh_reason_t guard_seq(fwh_seq_t *st, uint32_t window, int64_t seq)
+{
+    fwh_reason_t r = FWH_REASON_ACCEPTED;
+    if (st->last >= 0) {
+        if (seq == st->last) {
+            r = FWH_REASON_REPEATED;
+        } else if (seq < st->last) {
+            r = FWH_REASON_REORDERED;
+        } else if (seq - st->last > (int64_t)window) {
+            r = FWH_REASON_SEQ_JUMP;
+        }
+    }
+    const bool far = (st->last >= 0) && ((seq - st->last > (int64_t)window) || (st->last - seq > (int64_t)window));
+    if (far) {
+        /* far outside the window (a restart or a jump; a recent frame played again is not):
+         * never the new baseline by itself */
+        st->cand_run = (st->cand_run > 0u && seq == st->cand + 1) ? st->cand_run + 1u : 1u;
+        st->cand = seq;
+        if (st->cand_run >= FWH_RESYNC_FRAMES) {
+            r = FWH_REASON_ACCEPTED; /* FWH_RESYNC_FRAMES consecutive frames: the source moved on */
+        }
+    }
+    if (r == FWH_REASON_ACCEPTED) {
+        st->last = seq;
+        st->cand_run = 0u;
+    }
+    return r;
+}
+
 fwh_reason_t fwh_on_skeleton(fwh_t *h, const uint8_t *data, size_t len)
 {
-    if (hrc_crc_check(data, len) != HRC_CRC_OK) {
-        return judge(h, FWH_INPUT_SKELETON, FWH_REASON_CRC, -1);
+    fwh_reason_t r = guard_bytes(h, data, len);
+    if (r != FWH_REASON_ACCEPTED) {
+        return judge(h, FWH_INPUT_SKELETON, r, -1);
     }
     hrc_lcmt_human_skeleton m;
     if (hrc_lcmt_human_skeleton_decode(data, 0, (int)len, &m) < 0) {
         return judge(h, FWH_INPUT_SKELETON, FWH_REASON_MALFORMED, -1);
     }
-    fwh_reason_t r = guard_seq(h->skel_last_seq, m.source_id, h->skeleton_source, m.seq);
-    if ((r == FWH_REASON_ACCEPTED) && (h->last_utime >= 0) &&
-        (h->last_utime - m.sensor_utime > h->sc.ctrl.safety.human.lat_thr_us)) {
-        r = FWH_REASON_LATE; /* captured longer ago than LAT_THR: useless for the stop decision */
+    r = guard_origin(m.cell_id, h->cfg.cell_id, m.source_id, h->cfg.skeleton_source);
+    const safety_human_cfg_t *hc = &h->sc.ctrl.safety.human;
+    if ((r == FWH_REASON_ACCEPTED) && (h->last_utime >= 0)) {
+        if (h->last_utime - m.sensor_utime > hc->lat_thr_us) {
+            r = FWH_REASON_LATE; /* captured longer ago than LAT_THR: useless for the stop decision */
+        } else if (m.sensor_utime - h->last_utime > hc->future_tol_us) {
+            r = FWH_REASON_FUTURE; /* a capture time the controller has not reached */
+        }
     }
     if (r == FWH_REASON_ACCEPTED) {
-        h->skel_last_seq = m.seq;
+        r = guard_seq(&h->skel_seq, h->cfg.seq_window, m.seq);
+    }
+    if (r == FWH_REASON_ACCEPTED) {
         safety_skeleton_t *f = &h->frame;
         f->t_us = m.sensor_utime;
         f->seq = (uint32_t)m.seq;
@@ -124,24 +181,25 @@ fwh_reason_t fwh_on_skeleton(fwh_t *h, const uint8_t *data, size_t len)
 
 fwh_reason_t fwh_on_task(fwh_t *h, const uint8_t *data, size_t len)
 {
-    if (hrc_crc_check(data, len) != HRC_CRC_OK) {
-        return judge(h, FWH_INPUT_TASK, FWH_REASON_CRC, -1);
+    fwh_reason_t r = guard_bytes(h, data, len);
+    if (r != FWH_REASON_ACCEPTED) {
+        return judge(h, FWH_INPUT_TASK, r, -1);
     }
     hrc_lcmt_task_command m;
     if (hrc_lcmt_task_command_decode(data, 0, (int)len, &m) < 0) {
         return judge(h, FWH_INPUT_TASK, FWH_REASON_MALFORMED, -1);
     }
-    fwh_reason_t r = guard_seq(h->task_last_seq, m.source_id, h->task_source, m.seq);
+    r = guard_origin(m.cell_id, h->cfg.cell_id, m.source_id, h->cfg.task_source);
     if ((r == FWH_REASON_ACCEPTED) && (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_START) &&
         (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_NONE)) {
         r = FWH_REASON_UNSUPPORTED; /* STOP is not supported by this port yet: refused, counted */
     }
     if (r == FWH_REASON_ACCEPTED) {
-        h->task_last_seq = m.seq;
-        if (m.command == HRC_LCMT_TASK_COMMAND_COMMAND_START) {
-            h->goal_W = fw_v3((fw_real)m.p_W_goal[0], (fw_real)m.p_W_goal[1], (fw_real)m.p_W_goal[2]);
-            h->have_goal = true;
-        }
+        r = guard_seq(&h->task_seq, h->cfg.seq_window, m.seq);
+    }
+    if ((r == FWH_REASON_ACCEPTED) && (m.command == HRC_LCMT_TASK_COMMAND_COMMAND_START)) {
+        h->goal_W = fw_v3((fw_real)m.p_W_goal[0], (fw_real)m.p_W_goal[1], (fw_real)m.p_W_goal[2]);
+        h->have_goal = true;
     }
     const int64_t id = m.seq;
     hrc_lcmt_task_command_decode_cleanup(&m);
@@ -227,8 +285,8 @@ static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_re
     m.speed_scale = (double)t->speed_scale;
     m.posture_gain = (double)t->posture_gain;
     m.human_ok = ((t->monitors & FW_CTRL_MON_STREAM) == 0u) ? 1 : 0;
-    m.skeleton_seq = h->skel_last_seq;
-    m.skeleton_age = (h->skel_last_seq >= 0) ? 1e-6 * (double)(utime - h->frame.t_us) : NAN;
+    m.skeleton_seq = h->skel_seq.last;
+    m.skeleton_age = (h->skel_seq.last >= 0) ? 1e-6 * (double)(utime - h->frame.t_us) : NAN;
     const bool person = t->d_min_raw < SAFETY_D_FAR;
     m.d_raw = person ? (double)t->d_min_raw : NAN;
     m.d_min = person ? (double)t->d_cond : NAN;
@@ -315,18 +373,30 @@ fwh_reason_t fwh_on_status(fwh_t *h, const uint8_t *data, size_t len, fwh_out_t 
     if (drake_lcmt_panda_status_decode(data, 0, (int)len, &s) < 0) {
         return judge(h, FWH_INPUT_STATUS, FWH_REASON_MALFORMED, -1);
     }
+    const int64_t offset = s.robot_utime - s.utime; /* the sender's robot clock against its utime */
     fwh_reason_t r = (s.num_joints != 7)          ? FWH_REASON_JOINT_COUNT
                      : (s.utime <= h->last_utime) ? FWH_REASON_UTIME /* monotonicity guard */
                                                   : FWH_REASON_ACCEPTED;
+    if ((r == FWH_REASON_ACCEPTED) && h->status_latched &&
+        ((s.control_mode != h->status_control_mode) || (offset - h->status_clock_offset > FWH_STATUS_CLOCK_TOL_US) ||
+         (h->status_clock_offset - offset > FWH_STATUS_CLOCK_TOL_US))) {
+        r = FWH_REASON_SOURCE_CHANGE; /* another robot (or a sender playing one) */
+    }
     fw_real q[7], dq[7];
     for (int i = 0; (r == FWH_REASON_ACCEPTED) && i < 7; i++) {
         q[i] = (fw_real)s.joint_position[i];
         dq[i] = (fw_real)s.joint_velocity[i];
     }
     const int64_t utime = s.utime;
+    const int8_t mode = s.control_mode;
     drake_lcmt_panda_status_decode_cleanup(&s);
     if (r != FWH_REASON_ACCEPTED) {
         return judge(h, FWH_INPUT_STATUS, r, utime);
+    }
+    if (!h->status_latched) {
+        h->status_latched = true;
+        h->status_clock_offset = offset;
+        h->status_control_mode = mode;
     }
     h->last_utime = utime;
     tick(h, utime, true, q, dq, out);

@@ -103,8 +103,11 @@ int fwh_manifest_encode(const fwh_manifest_in_t *in, uint8_t **buf, const char *
     m.seed = (int64_t)in->sc->seed;
     m.control_period = (double)in->sc->ctrl.dt;
     m.sim_period = 0.0;
-    m.skeleton_source_id = in->skeleton_source;
-    m.task_source_id = in->task_source;
+    m.skeleton_source_id = in->checks->skeleton_source;
+    m.task_source_id = in->checks->task_source;
+    m.cell_id = in->checks->cell_id;
+    m.seq_window = (int32_t)in->checks->seq_window;
+    m.auth = in->checks->auth ? "hmac-sha256" : "none (--insecure-no-auth)";
     m.hal = (char *)(uintptr_t)in->hal;
 #ifdef FW_REAL_FLOAT
     m.fw_real = "float";

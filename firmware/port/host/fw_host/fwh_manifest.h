@@ -9,6 +9,7 @@
 
 #include <stdint.h>
 
+#include "fwh_core.h"
 #include "scenario.h"
 
 typedef struct {
@@ -17,7 +18,7 @@ typedef struct {
     int git_dirty;             /* 1 if the tree had local changes */
     const char *scenario_path; /* as given on the command line */
     const fw_scenario_t *sc;   /* the loaded scenario (period after override, trace resolved) */
-    int32_t skeleton_source, task_source;
+    const fwh_cfg_t *checks;   /* the input checks (sources, cell, window, whether a key is used) */
     const char *hal;           /* "virtual" or "real" */
     int argc;
     char **argv;
