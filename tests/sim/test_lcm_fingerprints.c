@@ -117,7 +117,7 @@ static void test_a_message_with_another_fingerprint_is_not_decoded_as_a_status(v
     assert_true(drake_lcmt_panda_status_decode(buf, 0, n, &d) < 0);
 }
 
-static void test_skeleton_type_has_the_eleven_joints_and_ends_with_crc32(void **state)
+static void test_skeleton_type_has_the_eleven_joints_and_ends_with_its_tag_and_crc32(void **state)
 {
     (void)state;
     assert_int_equal(HRC_LCMT_HUMAN_SKELETON_NUM_JOINTS, 11);
@@ -128,8 +128,8 @@ static void test_skeleton_type_has_the_eleven_joints_and_ends_with_crc32(void **
     m.crc32 = (int32_t)0x11223344;
     uint8_t buf[512];
     const int n = hrc_lcmt_human_skeleton_encode(buf, 0, (int)sizeof buf, &m);
-    /* fingerprint, utime, seq, source_id, sensor_utime, p_W, joint_valid, valid, crc32 */
-    assert_int_equal(n, 8 + 8 + 8 + 4 + 8 + 11 * 3 * 8 + 11 + 1 + 4);
+    /* fingerprint, utime, seq, source_id, cell_id, sensor_utime, p_W, joint_valid, valid, auth_tag, crc32 */
+    assert_int_equal(n, 8 + 8 + 8 + 4 + 4 + 8 + 11 * 3 * 8 + 11 + 1 + 32 + 4);
     assert_int_equal(buf[n - 4], 0x11);
     assert_int_equal(buf[n - 1], 0x44);
 }
@@ -142,7 +142,7 @@ int main(void)
         cmocka_unit_test(test_encoded_status_starts_with_drakes_fingerprint_and_round_trips),
         cmocka_unit_test(test_encoded_command_starts_with_drakes_fingerprint_and_round_trips),
         cmocka_unit_test(test_a_message_with_another_fingerprint_is_not_decoded_as_a_status),
-        cmocka_unit_test(test_skeleton_type_has_the_eleven_joints_and_ends_with_crc32),
+        cmocka_unit_test(test_skeleton_type_has_the_eleven_joints_and_ends_with_its_tag_and_crc32),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
