@@ -72,6 +72,14 @@ static inline fw_real fw_clamp(fw_real x, fw_real lo, fw_real hi)
     return (x < lo) ? lo : ((x > hi) ? hi : x);
 }
 static inline fw_real fw_sq(fw_real x) { return x * x; }
+/* C1 smoothstep of x clamped to [0, 1]: s(t) = 3t^2 - 2t^3 = t^2 (3 - 2t), s(0) = 0, s(1) = 1,
+ * s'(0) = s'(1) = 0 (thesis §3.3.3's s(.); also the supervisor's caution speed map and the
+ * synthetic person's reach). Evaluated as (t t)(3 - 2t) in every build. */
+static inline fw_real fw_smoothstep(fw_real x)
+{
+    const fw_real t = fw_clamp(x, FW_R(0.0), FW_R(1.0));
+    return (t * t) * (FW_R(3.0) - (FW_R(2.0) * t));
+}
 
 /* True when all n entries of v are finite. n is bounded by the caller's array size. */
 bool fw_all_finite(const fw_real *v, uint32_t n);

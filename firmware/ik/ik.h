@@ -111,9 +111,6 @@ typedef struct {
     fw_real sigma_hi;   /* [task units] > sigma_lo: sigma_min above it gives lambda_min */
 } ik_damp_cfg_t;
 
-/* C1 smooth clamp s(x) = 3x^2 - 2x^3 on [0, 1], 0 below, 1 above (§3.3.3's s(.)). */
-fw_real ik_smoothstep(fw_real x);
-
 /* Condition number kappa = s_0 / s_{k-1} of a factorization; IK_KAPPA_MAX when s_{k-1} is at or
  * below the automatic rank tolerance max(m, n) eps s_0 (numerically singular) and for A = 0, so
  * a singular Jacobian gets the strongest damping (the thesis' "smallest nonzero singular value"
@@ -299,7 +296,7 @@ fw_status_t ik_step(ik_t *ik, const ik_cfg_t *cfg, const ik_in_t *in, ik_out_t *
 fw_status_t ik_posture(const ik_cfg_t *cfg, const fw_real q[PANDA_NUM_JOINTS], fw_real gain,
                        fw_real out[PANDA_NUM_JOINTS], bool *capped);
 /* Joint-limit barrier (§3.3.5 (ii)): b_i = k_jl (s((m - d_lo)/m) - s((m - d_hi)/m)) [rad/s],
- * d_lo = q - q_min, d_hi = q_max - q, m = jl_margin, s = ik_smoothstep: zero farther than m from
+ * d_lo = q - q_min, d_hi = q_max - q, m = jl_margin, s = fw_smoothstep: zero farther than m from
  * both limits, C1, pushing away from the nearer limit, k_jl at and beyond a limit. */
 fw_status_t ik_joint_limit_barrier(const ik_cfg_t *cfg, const fw_real q[PANDA_NUM_JOINTS],
                                    fw_real out[PANDA_NUM_JOINTS]);

@@ -51,7 +51,7 @@ fw_status_t ik_joint_limit_barrier(const ik_cfg_t *cfg, const fw_real q[PANDA_NU
          *     b = k_jl (s((m - (q - q_min)) / m) - s((m - (q_max - q)) / m)) */
         const fw_real x_lo = (m - (q[i] - L->q_min)) / m;
         const fw_real x_hi = (m - (L->q_max - q[i])) / m;
-        out[i] = cfg->k_jl * (ik_smoothstep(x_lo) - ik_smoothstep(x_hi));
+        out[i] = cfg->k_jl * (fw_smoothstep(x_lo) - fw_smoothstep(x_hi));
     }
     return FW_OK;
 }

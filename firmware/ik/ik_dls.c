@@ -14,13 +14,6 @@
 #include "ik.h"
 #include "ik_internal.h"
 
-fw_real ik_smoothstep(fw_real x)
-{
-    /* s(x) = 3x^2 - 2x^3 = x^2 (3 - 2x): s(0) = 0, s(1) = 1, s'(0) = s'(1) = 0 (C1). */
-    const fw_real t = fw_clamp(x, FW_R(0.0), FW_R(1.0));
-    return (t * t) * (FW_R(3.0) - (FW_R(2.0) * t));
-}
-
 fw_real ik_svd_kappa(const ik_svd_t *svd)
 {
     const fw_real s_max = svd->s[0];
@@ -75,14 +68,14 @@ fw_status_t ik_damping(const ik_damp_cfg_t *cfg, fw_real kappa, fw_real sigma_mi
     case IK_DAMP_KAPPA: {
         /* §3.3.3: lambda = lambda_min + (lambda_max - lambda_min) s((kappa - k_ok)/(k_hi - k_ok)) */
         const fw_real x = (kappa - cfg->kappa_ok) / (cfg->kappa_hi - cfg->kappa_ok);
-        *lambda = cfg->lambda_min + (span * ik_smoothstep(x));
+        *lambda = cfg->lambda_min + (span * fw_smoothstep(x));
         break;
     }
     case IK_DAMP_SIGMA_MIN: {
         /* §6.1.1: lambda(sigma_min) monotone decreasing in [lambda_min, lambda_max]; the same C1
          * blend: lambda_max at sigma_min <= sigma_lo, lambda_min at sigma_min >= sigma_hi. */
         const fw_real x = (cfg->sigma_hi - sigma_min) / (cfg->sigma_hi - cfg->sigma_lo);
-        *lambda = cfg->lambda_min + (span * ik_smoothstep(x));
+        *lambda = cfg->lambda_min + (span * fw_smoothstep(x));
         break;
     }
     case IK_DAMP_S2:

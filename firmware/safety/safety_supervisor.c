@@ -217,8 +217,7 @@ static fw_real caution_speed(const safety_sup_cfg_t *cfg, const bands_t *b)
     if (!(hi > lo)) {
         return cfg->caution_speed_min;
     }
-    const fw_real x = fw_clamp(((fw_real)b->d - lo) / (hi - lo), FW_R(0.0), FW_R(1.0));
-    const fw_real sm = x * x * (FW_R(3.0) - FW_R(2.0) * x);
+    const fw_real sm = fw_smoothstep(((fw_real)b->d - lo) / (hi - lo));
     return cfg->caution_speed_min + (FW_R(1.0) - cfg->caution_speed_min) * sm;
 }
 

@@ -26,12 +26,6 @@ void sim_human_cfg_default(sim_human_cfg_t *cfg)
     cfg->dropout_every = 0u;
 }
 
-static fw_real smoothstep(fw_real x)
-{
-    const fw_real u = fw_clamp(x, FW_R(0.0), FW_R(1.0));
-    return u * u * (FW_R(3.0) - FW_R(2.0) * u);
-}
-
 /* Reach fraction r(t) in [0, 1]: 0 at rest, 1 at the reach point. */
 static fw_real reach_fraction(const sim_human_cfg_t *cfg, fw_real t)
 {
@@ -40,13 +34,13 @@ static fw_real reach_fraction(const sim_human_cfg_t *cfg, fw_real t)
         return FW_R(0.0);
     }
     if (tl < cfg->d_reach) {
-        return smoothstep(tl / cfg->d_reach);
+        return fw_smoothstep(tl / cfg->d_reach);
     }
     const fw_real tw = tl - cfg->d_reach - cfg->d_hold;
     if (tw <= FW_R(0.0)) {
         return FW_R(1.0);
     }
-    return (tw < cfg->d_withdraw) ? FW_R(1.0) - smoothstep(tw / cfg->d_withdraw) : FW_R(0.0);
+    return (tw < cfg->d_withdraw) ? FW_R(1.0) - fw_smoothstep(tw / cfg->d_withdraw) : FW_R(0.0);
 }
 
 /* Two-link arm: elbow for shoulder S and wrist W (|W - S| clamped to the arm's reach), in the
