@@ -4,12 +4,19 @@
  *
  * One call per control period:
  *     fw_ctrl_tick(&ctrl, &cfg, &in, &out);
- * runs, in this order (ctrl_tick.c reads like this list):
- *   read inputs -> FK/J on the reference configuration -> proximity and supervisor gate
- *   (safety_step) -> reference sample (vector field / LSPB phase / pose lock) -> task twist
- *   (caps, rate limit) -> secondary bias + null-space projection + saturation + integration
- *   (ik_step) -> final gate, joint-acceleration guard, overrun hold-last-safe -> outputs and
- *   telemetry.
+ * runs, in this order (fw_ctrl_tick in ctrl_tick.c is this list, one stage function each):
+ *    1     read inputs (robot state; the first usable one starts the controller)
+ *    2     FK and Jacobian on the reference configuration; a new goal from the task stream
+ *    3-4   proximity (capsules, distances, conditioning, S_p) and the supervisor gate
+ *          (safety_step)
+ *    5     reference sample (vector field / LSPB phase / pose lock)
+ *    6     task twist (overrun gain, caps, rate limit)
+ *    7-10  secondary bias + null-space projection + saturation + integration (ik_step)
+ *    11    the final gate (safety-critical: is motion allowed?), joint-acceleration guard,
+ *          hold-last-safe
+ *    12    runtime monitors
+ *    13    outputs and telemetry
+ * Every stage's status lands in telemetry or a monitor bit (FW_CTRL_MON_LIST).
  *
  * The controller integrates its own reference configuration q_ref (the previous command):
  * FK, Jacobian and IK run on q_ref, so the command stream is smooth even when the measured q
@@ -47,18 +54,35 @@ typedef enum {
     FW_CTRL_TASK_FIXED_TCP = 2
 } fw_ctrl_task_t;
 
-/* Runtime monitor flags (§3.4.3, §3.5.5) in fw_ctrl_telemetry_t.monitors. */
-#define FW_CTRL_MON_TICK (1u << 0)     /* this tick overran its compute budget */
-#define FW_CTRL_MON_OVERRUN (1u << 1)  /* this tick commands hold-last-safe (previous overran) */
-#define FW_CTRL_MON_STREAM (1u << 2)   /* human stream stale or invalid (safety data cause) */
-#define FW_CTRL_MON_ROBOT (1u << 3)    /* robot state missing, stale or invalid */
-#define FW_CTRL_MON_IK_FAIL (1u << 4)  /* ik_step failed (command = hold-last-safe) */
-#define FW_CTRL_MON_SAT_PERSIST (1u << 5) /* a limiter bound for n_sat_persist ticks in a row */
-#define FW_CTRL_MON_LEAK_EVT (1u << 6) /* post-projection leak above LEAK_THR */
-#define FW_CTRL_MON_RESUME_OK (1u << 7) /* a HOLD -> RECOVERY -> TRACK cycle completed */
-#define FW_CTRL_MON_QDDOT (1u << 8)    /* the joint-acceleration guard limited the command */
-#define FW_CTRL_MON_TRACK_ERR (1u << 9) /* |q_ref - q| above track_err_max (following error) */
-#define FW_CTRL_MON_TARGET (1u << 10)  /* target invalid or unreachable */
+/* Runtime monitors (§3.4.3, §3.5.5): the one list of the bits of fw_ctrl_telemetry_t.monitors.
+ * FW_CTRL_MON_<name> = 1 << bit; fw_ctrl_monitor_name gives "MON_<name>", the name of the
+ * wire's bit (hrc.lcmt_fw_telemetry MON_<name>: fw_host maps every bit by that name and fails
+ * to compile without it); the Python facts list them too. Columns: name, bit, meaning. */
+#define FW_CTRL_MON_LIST(X)                                                                    \
+    X(TICK, 0, "this tick overran its compute budget")                                       \
+    X(OVERRUN, 1, "this tick commands hold-last-safe (the previous one overran)")            \
+    X(STREAM, 2, "human stream stale or invalid (a safety data cause)")                      \
+    X(ROBOT, 3, "robot state missing, stale or invalid")                                     \
+    X(IK_FAIL, 4, "ik_step failed (command = hold-last-safe)")                               \
+    X(SAT_PERSIST, 5, "a limiter bound for n_sat_persist ticks in a row")                    \
+    X(LEAK_EVT, 6, "post-projection leak above LEAK_THR")                                    \
+    X(RESUME_OK, 7, "a HOLD -> RECOVERY -> TRACK cycle completed")                           \
+    X(QDDOT, 8, "the joint-acceleration guard limited the command")                          \
+    X(TRACK_ERR, 9, "|q_ref - q| above track_err_max (following error)")                     \
+    X(TARGET, 10, "target invalid or unreachable")                                           \
+    X(SAFETY_ERR, 11, "safety_step refused to run (no usable safety state): FAULT/CONFIG")   \
+    X(TASK_ERR, 12, "the reference sample or the task twist failed: zero twist this tick")
+
+#define FW_CTRL_MON_ENUM_(name, bit, what) FW_CTRL_MON_##name = (1u << (bit)),
+enum { FW_CTRL_MON_LIST(FW_CTRL_MON_ENUM_) };
+#undef FW_CTRL_MON_ENUM_
+#define FW_CTRL_MON_COUNT_(name, bit, what) +1
+#define FW_CTRL_MON_COUNT (0 FW_CTRL_MON_LIST(FW_CTRL_MON_COUNT_)) /* bits in the list */
+#define FW_CTRL_MON_BITS_(name, bit, what) | FW_CTRL_MON_##name
+#define FW_CTRL_MON_ALL (0u FW_CTRL_MON_LIST(FW_CTRL_MON_BITS_)) /* every bit in the list */
+
+/* "MON_TICK", "MON_OVERRUN", ... for one bit FW_CTRL_MON_<name>; "?" for anything else. */
+const char *fw_ctrl_monitor_name(uint32_t bit);
 
 typedef struct {
     uint32_t scenario;           /* 1..5: S1..S5 (labels the run; behaviour is in the fields) */

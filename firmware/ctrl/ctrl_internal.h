@@ -10,8 +10,16 @@ fw_tf_t ctrl_goal_pose_B(const fw_ctrl_cfg_t *cfg, fw_vec3_t goal_p_W, const fw_
 fw_status_t ctrl_goal_check(const fw_ctrl_cfg_t *cfg, fw_vec3_t goal_p_W);
 /* Start the time law of cfg->task from the TCP pose T_B_tcp toward c->T_B_goal. */
 fw_status_t ctrl_task_start(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp);
-/* Reference sample and task twist (stages 5-6): xdot [m/s, rad/s, B] after the overrun scale
- * eta, the caps and the rate limiter. Fills the task fields of tel. */
+/* Stage 5, the reference sample: the time law of cfg->task at the TCP pose T_B_tcp under the
+ * supervisor's gate, as a raw twist [m/s, rad/s, B] (zero when it fails). Fills the task fields
+ * of tel (s, sdot, phase, d_goal, p_W_des). */
+fw_status_t ctrl_task_reference(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
+                                const safety_sup_out_t *gate, fw_real v_allow, fw_real raw[6],
+                                fw_ctrl_telemetry_t *tel);
+/* Stage 6, the task twist: xdot = rate_limit(caps(eta raw)) [m/s, rad/s, B], also into tel. */
+fw_status_t ctrl_task_shape(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_real raw[6], fw_real eta,
+                            fw_real xdot[6], fw_ctrl_telemetry_t *tel);
+/* Stages 5 and 6 in one call (the tick calls them one by one; bench/ times them together). */
 fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
                             const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
                             fw_ctrl_telemetry_t *tel);

@@ -1,6 +1,6 @@
-/* ctrl_task.c - the reference sample and the task twist of each primary task (stages 5-6 of
- * the tick): vector field (§6.1.1), LSPB with its position loop (§3.4.2, Table 6.6), pose lock
- * (§3.3.6); then the overrun gain, the norm caps and the rate limiter (§3.4.3). */
+/* ctrl_task.c - the reference sample of each primary task (stage 5 of the tick): vector field
+ * (§6.1.1), LSPB with its position loop (§3.4.2, Table 6.6), pose lock (§3.3.6); and the task
+ * twist (stage 6): the overrun gain, the norm caps and the rate limiter (§3.4.3). */
 #include "ctrl_internal.h"
 #include "fw_so3.h"
 
@@ -132,11 +132,13 @@ static fw_status_t lock_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_t
     return st;
 }
 
-fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
-                            fw_ctrl_telemetry_t *tel)
+fw_status_t ctrl_task_reference(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
+                                const safety_sup_out_t *gate, fw_real v_allow, fw_real raw[6],
+                                fw_ctrl_telemetry_t *tel)
 {
-    fw_real raw[6] = {FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0)};
+    for (uint32_t i = 0u; i < 6u; i++) {
+        raw[i] = FW_R(0.0);
+    }
     fw_status_t st;
     switch (cfg->task) {
     case FW_CTRL_TASK_VFIELD: st = vfield_twist(c, cfg, T_B_tcp, gate, v_allow, raw, tel); break;
@@ -144,18 +146,37 @@ fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_
     case FW_CTRL_TASK_FIXED_TCP: st = lock_twist(c, cfg, T_B_tcp, raw, tel); break;
     default: st = FW_ERR_ARG; break;
     }
+    if (st != FW_OK) {
+        for (uint32_t i = 0u; i < 6u; i++) {
+            raw[i] = FW_R(0.0); /* a failed time law asks for no motion */
+        }
+    }
+    return st;
+}
+
+fw_status_t ctrl_task_shape(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_real raw[6], fw_real eta,
+                            fw_real xdot[6], fw_ctrl_telemetry_t *tel)
+{
+    fw_real scaled[6];
     for (uint32_t i = 0u; i < 6u; i++) {
-        raw[i] = (st == FW_OK) ? eta * raw[i] : FW_R(0.0);
+        scaled[i] = eta * raw[i];
     }
     fw_real capped[6];
-    const fw_status_t st_cap = traj_twist_caps(&cfg->caps, raw, capped, NULL);
+    const fw_status_t st_cap = traj_twist_caps(&cfg->caps, scaled, capped, NULL);
     bool limited = false;
     const fw_status_t st_rate = traj_rate_step(&c->rate, capped, xdot, &limited);
     for (uint32_t i = 0u; i < 6u; i++) {
         tel->xdot[i] = xdot[i];
     }
-    if (st != FW_OK) {
-        return st;
-    }
     return (st_cap != FW_OK) ? st_cap : st_rate;
+}
+
+fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
+                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
+                            fw_ctrl_telemetry_t *tel)
+{
+    fw_real raw[6];
+    const fw_status_t st = ctrl_task_reference(c, cfg, T_B_tcp, gate, v_allow, raw, tel);
+    const fw_status_t st_shape = ctrl_task_shape(c, cfg, raw, eta, xdot, tel);
+    return (st != FW_OK) ? st : st_shape;
 }

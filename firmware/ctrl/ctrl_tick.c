@@ -1,4 +1,5 @@
-/* ctrl_tick.c - fw_ctrl_init and the tick pipeline of DESIGN section 3 (§2.6.3, §5.2). */
+/* ctrl_tick.c - fw_ctrl_init and the tick: fw_ctrl_tick calls the stages of ctrl.h in order,
+ * one static function each (DESIGN section 3; §2.6.3, §5.2). */
 #include <string.h>
 
 #include "ctrl_hal.h"
@@ -39,6 +40,27 @@ fw_status_t fw_ctrl_init(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const char **wh
     c->ready = (st == FW_OK);
     return st;
 }
+
+/* What one tick carries from stage to stage (on the caller's stack; nothing persists). */
+typedef struct {
+    fw_status_t st;               /* first error of the pipeline (FW_OK: every stage can run) */
+    fw_status_t st_ik;            /* ik_step's status (FW_ERR_STATE: not run) */
+    uint32_t mon;                 /* FW_CTRL_MON_* raised so far */
+    bool overrun_prev;            /* the previous tick overran: this one holds last safe */
+    bool robot_ok;                /* the measured robot state is usable */
+    bool target_ok;               /* the task stream is alive and a new goal was accepted */
+    bool motion_ok;               /* the final gate: the IK command is sent */
+    fw_real q_meas[FW_CTRL_NJ];   /* measured joint positions (the last good ones if missing) [rad] */
+    fw_real dq_meas[FW_CTRL_NJ];  /* measured joint velocities (0 if missing) [rad/s] */
+    kin_frames_t f;               /* FK of the reference configuration q_ref [B] */
+    fw_mat_t J;                   /* its TCP Jacobian [B] */
+    safety_out_t so;              /* proximity, S_p, supervisor, repulsion */
+    fw_real raw[6];               /* reference twist of the time law [m/s, rad/s, B] */
+    fw_real xdot[6];              /* task twist after eta, caps, rate limit [m/s, rad/s, B] */
+    ik_out_t iout;                /* IK result (zero unless ik_step ran) */
+    fw_real dq_cmd[FW_CTRL_NJ];   /* joint-rate command [rad/s] */
+    fw_real q_cmd[FW_CTRL_NJ];    /* joint-position command [rad] */
+} tick_t;
 
 /* Stage 1: the measured robot state. A missing sample (robot_fresh false) reuses the last one
  * for up to robot_timeout_ticks; a sample that arrives non-finite is invalid at once (it is
@@ -140,6 +162,180 @@ static void fill_safety_telemetry(const safety_out_t *so, fw_ctrl_telemetry_t *t
     tel->w_capsule = so->dist.min.capsule;
 }
 
+/* Stage 1: read inputs (robot state; the first usable one starts the controller). */
+static void stage_read_inputs(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_in_t *in, tick_t *k)
+{
+    k->robot_ok = read_robot(c, cfg, in, k->q_meas, k->dq_meas) && (k->st == FW_OK);
+    if (k->robot_ok && !c->started && (k->st == FW_OK)) {
+        k->st = start(c, cfg, k->q_meas);
+    }
+    if (!c->started && (k->st == FW_OK)) {
+        k->st = FW_ERR_STATE; /* no robot state yet: nothing to control, the output holds */
+    }
+    k->mon |= k->robot_ok ? 0u : FW_CTRL_MON_ROBOT;
+}
+
+/* Stage 2: FK and Jacobian on the reference configuration; a new goal from the task stream. */
+static void stage_kinematics(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_in_t *in, tick_t *k)
+{
+    if (k->st == FW_OK) {
+        k->st = kin_fk(&cfg->kin, c->q_ref, &k->f);
+    }
+    if (k->st == FW_OK) {
+        k->st = kin_jacobian(&k->f, KIN_FRAME_BASE, &k->J);
+    }
+    k->target_ok = in->target_valid && (k->st == FW_OK) && take_new_goal(c, cfg, in, &k->f.T_B_T);
+    k->mon |= k->target_ok ? 0u : FW_CTRL_MON_TARGET;
+}
+
+/* Stages 3-4: proximity (capsules, distances, conditioning, S_p) and the supervisor gate, on
+ * the measured state. safety_step ends in FAULT on any failure; a refusal to run at all (no
+ * usable safety state) is MON_SAFETY_ERR. */
+static void stage_safety(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_in_t *in, tick_t *k,
+                         fw_ctrl_telemetry_t *tel)
+{
+    safety_in_t sin;
+    memset(&sin, 0, sizeof sin);
+    sin.frame = in->human;
+    sin.now_us = in->now_us;
+    for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
+        /* an invalid robot state reaches the supervisor as a non-finite one: FAULT ROBOT_STATE */
+        sin.q[i] = k->robot_ok ? k->q_meas[i] : (fw_real)NAN;
+        sin.dq[i] = k->robot_ok ? k->dq_meas[i] : (fw_real)NAN;
+    }
+    sin.target_valid = k->target_ok;
+    sin.ik_ok = c->ik_ok_prev;
+    sin.overrun = k->overrun_prev;
+    sin.ack = in->ack;
+    /* a broken invariant anywhere (FW_CHECK) is a fault until an operator acknowledges it */
+    if (in->ack && (c->safety.sup.mode == SAFETY_MODE_FAULT)) {
+        fw_fault_clear();
+    }
+    sin.internal_fault = (fw_fault_get().count != 0u);
+    const fw_status_t st = safety_step(&c->safety, &cfg->safety, &sin, &k->so);
+    fill_safety_telemetry(&k->so, tel);
+    k->mon |= (st != FW_OK) ? FW_CTRL_MON_SAFETY_ERR : 0u;
+    k->mon |= (k->so.data_cause != SAFETY_CAUSE_NONE) ? FW_CTRL_MON_STREAM : 0u;
+}
+
+/* Stage 5: reference sample (vector field / LSPB phase / pose lock) under the supervisor's
+ * gate, at most the SSM speed the separation allows. */
+static void stage_reference(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, fw_ctrl_telemetry_t *tel)
+{
+    if (k->st == FW_OK) {
+        const fw_real margin = cfg->safety.sup.r_release - cfg->safety.sup.r_stop;
+        const fw_real v_allow = ctrl_ssm_speed_limit(cfg, k->so.d_cond, margin);
+        tel->v_allow = fw_min(v_allow, FW_R(1e3));
+        const fw_status_t st = ctrl_task_reference(c, cfg, &k->f.T_B_T, &k->so.sup, v_allow, k->raw, tel);
+        k->mon |= (st != FW_OK) ? FW_CTRL_MON_TASK_ERR : 0u;
+    }
+}
+
+/* Stage 6: task twist: overrun gain eta, norm caps, rate limiter. */
+static void stage_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, fw_ctrl_telemetry_t *tel)
+{
+    for (uint32_t i = 0u; i < 6u; i++) {
+        k->xdot[i] = FW_R(0.0);
+    }
+    if (k->st == FW_OK) {
+        const fw_real eta = k->overrun_prev ? cfg->overrun_gain : FW_R(1.0);
+        const fw_status_t st = ctrl_task_shape(c, cfg, k->raw, eta, k->xdot, tel);
+        k->mon |= (st != FW_OK) ? FW_CTRL_MON_TASK_ERR : 0u;
+    }
+}
+
+/* Stages 7-10: secondary bias (posture, joint limits, repulsion), null-space projection with
+ * the leak guard, saturation and integration: one ik_step on q_ref. */
+static void stage_ik(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, fw_ctrl_telemetry_t *tel)
+{
+    memset(&k->iout, 0, sizeof k->iout); /* read only when motion_ok, i.e. after a clean ik_step */
+    k->st_ik = FW_ERR_STATE;
+    if (k->st == FW_OK) {
+        ik_in_t iin;
+        for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
+            iin.q[i] = c->q_ref[i];
+            iin.qdot_rep[i] = cfg->repulsion_enabled ? k->so.rep.dq_bias[i] : FW_R(0.0);
+        }
+        iin.J = k->J;
+        for (uint32_t i = 0u; i < 6u; i++) {
+            iin.xdot[i] = k->xdot[i];
+        }
+        iin.posture_gain = k->so.sup.posture_gain;
+        iin.leak_frac_active = (k->so.sup.mode == SAFETY_MODE_RECOVERY);
+        k->st_ik = ik_step(&c->ik, &cfg->ik, &iin, &k->iout);
+        fill_ik_telemetry(&k->iout, tel);
+    }
+    c->ik_ok_prev = (k->st_ik == FW_OK) || !c->started;
+    k->mon |= ((k->st_ik != FW_OK) && c->started) ? FW_CTRL_MON_IK_FAIL : 0u;
+}
+
+/* Stage 11, safety-critical: the final gate, the "is motion allowed?" check right before the
+ * output. Only a clean IK result in a mode that moves (SAFETY_MODE_LIST), once started and
+ * never on the tick after an overrun, is commanded (through the joint-acceleration guard);
+ * anything else commands the last safe command decelerated to rest within the joint
+ * acceleration limits (hold-last-safe). */
+static void stage_final_gate(const fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k)
+{
+    k->motion_ok = safety_mode_moves(k->so.sup.mode) && (k->st_ik == FW_OK) && !k->overrun_prev &&
+                   c->started;
+    if (k->motion_ok) {
+        k->mon |= ctrl_accel_guard(cfg, c->dq_prev, k->iout.qdot_cmd, k->dq_cmd) ? FW_CTRL_MON_QDDOT : 0u;
+    } else {
+        ctrl_decelerate(cfg, c->dq_prev, k->dq_cmd);
+    }
+    ctrl_integrate(cfg, c->q_ref, k->dq_cmd, k->q_cmd);
+}
+
+/* Stage 12: runtime monitors (§3.4.3, §3.5.5). */
+static void stage_monitors(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k)
+{
+    const uint32_t sat_bits = IK_SAT_GAMMA | IK_SAT_CLIP | IK_SAT_STEP | IK_SAT_POS;
+    const bool saturated = k->motion_ok && (((k->iout.flags & sat_bits) != 0u) ||
+                                            ((k->mon & FW_CTRL_MON_QDDOT) != 0u));
+    c->sat_run = saturated ? ((c->sat_run < UINT32_MAX) ? c->sat_run + 1u : c->sat_run) : 0u;
+    k->mon |= (c->sat_run >= cfg->n_sat_persist) ? FW_CTRL_MON_SAT_PERSIST : 0u;
+    k->mon |= (k->motion_ok && (k->iout.leak_post > cfg->ik.leak_thr)) ? FW_CTRL_MON_LEAK_EVT : 0u;
+    fw_real track_err = FW_R(0.0);
+    for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
+        track_err = fw_max(track_err, fw_fabs(c->q_ref[i] - k->q_meas[i]));
+    }
+    k->mon |= (k->robot_ok && c->started && (track_err > cfg->track_err_max)) ? FW_CTRL_MON_TRACK_ERR : 0u;
+    const safety_sup_out_t *sup = &k->so.sup;
+    if (sup->mode == SAFETY_MODE_HOLD) {
+        c->in_resume_cycle = true;
+    }
+    if (c->in_resume_cycle && (sup->from == SAFETY_MODE_RECOVERY) && (sup->mode == SAFETY_MODE_TRACK)) {
+        k->mon |= FW_CTRL_MON_RESUME_OK;
+        c->in_resume_cycle = false;
+    }
+}
+
+/* Stage 13: outputs and telemetry; the command becomes the next reference configuration. */
+static void stage_outputs(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const tick_t *k, fw_ctrl_out_t *out)
+{
+    fw_ctrl_telemetry_t *tel = &out->tel;
+    for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
+        tel->q_ref[i] = c->q_ref[i];
+        out->q_cmd[i] = k->q_cmd[i];
+        out->dq_cmd[i] = k->dq_cmd[i];
+        tel->q_cmd[i] = k->q_cmd[i];
+        tel->dq_cmd[i] = k->dq_cmd[i];
+        c->q_ref[i] = k->q_cmd[i];
+        c->dq_prev[i] = k->dq_cmd[i];
+        tel->rep_norm += fw_sq(k->so.rep.dq_bias[i]);
+    }
+    tel->rep_norm = fw_sqrt(tel->rep_norm);
+    out->motion_allowed = k->motion_ok && k->so.sup.task_enabled;
+    tel->fault_cause = (uint8_t)c->safety.sup.fault_cause;
+    tel->completed = c->completed;
+    if (k->st == FW_OK) {
+        tel->p_W_tcp = fw_tf_apply(&cfg->T_W_B, k->f.T_B_T.p);
+        const fw_mat3_t R_W_T = fw_m3_mul(&cfg->T_W_B.R, &k->f.T_B_T.R);
+        tel->r_W_tcp = fw_so3_log(&R_W_T);
+    }
+    c->tick = (c->tick < UINT32_MAX) ? c->tick + 1u : c->tick;
+}
+
 fw_status_t fw_ctrl_tick(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_in_t *in, fw_ctrl_out_t *out)
 {
     const uint32_t cycles_start = fw_hal_cycles();
@@ -147,152 +343,26 @@ fw_status_t fw_ctrl_tick(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_i
     memset(out, 0, sizeof *out);
     tel->tick = c->tick;
     tel->t = (fw_real)c->tick * cfg->dt;
-    const bool overrun_prev = c->overrun_pending;
-    uint32_t mon = overrun_prev ? FW_CTRL_MON_OVERRUN : 0u;
-    fw_status_t st = c->ready ? FW_OK : FW_ERR_STATE;
+    tick_t k;
+    k.st = c->ready ? FW_OK : FW_ERR_STATE;
+    k.overrun_prev = c->overrun_pending;
+    k.mon = k.overrun_prev ? FW_CTRL_MON_OVERRUN : 0u;
 
-    /* 1. read inputs */
-    fw_real q_meas[FW_CTRL_NJ];
-    fw_real dq_meas[FW_CTRL_NJ];
-    const bool robot_ok = read_robot(c, cfg, in, q_meas, dq_meas) && (st == FW_OK);
-    if (robot_ok && !c->started && (st == FW_OK)) {
-        st = start(c, cfg, q_meas);
-    }
-    if (!c->started && (st == FW_OK)) {
-        st = FW_ERR_STATE; /* no robot state yet: nothing to control, the output holds */
-    }
-    mon |= robot_ok ? 0u : FW_CTRL_MON_ROBOT;
-
-    /* 2. FK and Jacobian on the reference configuration */
-    kin_frames_t f;
-    fw_mat_t J;
-    if (st == FW_OK) {
-        st = kin_fk(&cfg->kin, c->q_ref, &f);
-    }
-    if (st == FW_OK) {
-        st = kin_jacobian(&f, KIN_FRAME_BASE, &J);
-    }
-    const bool target_ok = in->target_valid && (st == FW_OK) && take_new_goal(c, cfg, in, &f.T_B_T);
-    mon |= target_ok ? 0u : FW_CTRL_MON_TARGET;
-
-    /* 3-4. proximity (capsules, distances, conditioning, S_p) and the supervisor gate */
-    safety_in_t sin;
-    safety_out_t so;
-    memset(&sin, 0, sizeof sin);
-    sin.frame = in->human;
-    sin.now_us = in->now_us;
-    for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
-        /* an invalid robot state reaches the supervisor as a non-finite one: FAULT ROBOT_STATE */
-        sin.q[i] = robot_ok ? q_meas[i] : (fw_real)NAN;
-        sin.dq[i] = robot_ok ? dq_meas[i] : (fw_real)NAN;
-    }
-    sin.target_valid = target_ok;
-    sin.ik_ok = c->ik_ok_prev;
-    sin.overrun = overrun_prev;
-    sin.ack = in->ack;
-    /* a broken invariant anywhere (FW_CHECK) is a fault until an operator acknowledges it */
-    if (in->ack && (c->safety.sup.mode == SAFETY_MODE_FAULT)) {
-        fw_fault_clear();
-    }
-    sin.internal_fault = (fw_fault_get().count != 0u);
-    (void)safety_step(&c->safety, &cfg->safety, &sin, &so); /* any failure ends in FAULT inside */
-    fill_safety_telemetry(&so, tel);
-    mon |= (so.data_cause != SAFETY_CAUSE_NONE) ? FW_CTRL_MON_STREAM : 0u;
-
-    /* 5-6. reference sample (time law) and task twist: caps, rate limit, overrun gain eta */
-    fw_real xdot[6] = {FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0)};
-    if (st == FW_OK) {
-        const fw_real eta = overrun_prev ? cfg->overrun_gain : FW_R(1.0);
-        const fw_real margin = cfg->safety.sup.r_release - cfg->safety.sup.r_stop;
-        const fw_real v_allow = ctrl_ssm_speed_limit(cfg, so.d_cond, margin);
-        tel->v_allow = fw_min(v_allow, FW_R(1e3));
-        (void)ctrl_task_twist(c, cfg, &f.T_B_T, &so.sup, v_allow, eta, xdot, tel);
-    }
-
-    /* 7-10. secondary bias (posture, joint limits, repulsion), null-space projection with the
-     * leak guard, saturation and integration: one ik_step */
-    ik_in_t iin;
-    ik_out_t iout;
-    memset(&iout, 0, sizeof iout); /* read below only when motion_ok, i.e. after a clean ik_step */
-    fw_status_t st_ik = FW_ERR_STATE;
-    if (st == FW_OK) {
-        for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
-            iin.q[i] = c->q_ref[i];
-            iin.qdot_rep[i] = cfg->repulsion_enabled ? so.rep.dq_bias[i] : FW_R(0.0);
-        }
-        iin.J = J;
-        for (uint32_t i = 0u; i < 6u; i++) {
-            iin.xdot[i] = xdot[i];
-        }
-        iin.posture_gain = so.sup.posture_gain;
-        iin.leak_frac_active = (so.sup.mode == SAFETY_MODE_RECOVERY);
-        st_ik = ik_step(&c->ik, &cfg->ik, &iin, &iout);
-        fill_ik_telemetry(&iout, tel);
-    }
-    c->ik_ok_prev = (st_ik == FW_OK) || !c->started;
-    mon |= ((st_ik != FW_OK) && c->started) ? FW_CTRL_MON_IK_FAIL : 0u;
-
-    /* Final gate (the "is motion allowed?" check before the output): anything but a clean
-     * IK result in an operating mode, and every tick after an overrun, commands the last safe
-     * command decelerated to rest within the joint acceleration limits (hold-last-safe). */
-    const bool operating = (so.sup.mode == SAFETY_MODE_TRACK) || (so.sup.mode == SAFETY_MODE_CAUTION) ||
-                           (so.sup.mode == SAFETY_MODE_HOLD) || (so.sup.mode == SAFETY_MODE_RECOVERY);
-    const bool motion_ok = operating && (st_ik == FW_OK) && !overrun_prev && c->started;
-    fw_real dq_cmd[FW_CTRL_NJ];
-    if (motion_ok) {
-        mon |= ctrl_accel_guard(cfg, c->dq_prev, iout.qdot_cmd, dq_cmd) ? FW_CTRL_MON_QDDOT : 0u;
-    } else {
-        ctrl_decelerate(cfg, c->dq_prev, dq_cmd);
-    }
-    fw_real q_cmd[FW_CTRL_NJ];
-    ctrl_integrate(cfg, c->q_ref, dq_cmd, q_cmd);
-
-    /* monitors (§3.4.3, §3.5.5) */
-    const uint32_t sat_bits = IK_SAT_GAMMA | IK_SAT_CLIP | IK_SAT_STEP | IK_SAT_POS;
-    const bool saturated = motion_ok && (((iout.flags & sat_bits) != 0u) || ((mon & FW_CTRL_MON_QDDOT) != 0u));
-    c->sat_run = saturated ? ((c->sat_run < UINT32_MAX) ? c->sat_run + 1u : c->sat_run) : 0u;
-    mon |= (c->sat_run >= cfg->n_sat_persist) ? FW_CTRL_MON_SAT_PERSIST : 0u;
-    mon |= (motion_ok && (iout.leak_post > cfg->ik.leak_thr)) ? FW_CTRL_MON_LEAK_EVT : 0u;
-    fw_real track_err = FW_R(0.0);
-    for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
-        track_err = fw_max(track_err, fw_fabs(c->q_ref[i] - q_meas[i]));
-    }
-    mon |= (robot_ok && c->started && (track_err > cfg->track_err_max)) ? FW_CTRL_MON_TRACK_ERR : 0u;
-    if (so.sup.mode == SAFETY_MODE_HOLD) {
-        c->in_resume_cycle = true;
-    }
-    if (c->in_resume_cycle && (so.sup.from == SAFETY_MODE_RECOVERY) && (so.sup.mode == SAFETY_MODE_TRACK)) {
-        mon |= FW_CTRL_MON_RESUME_OK;
-        c->in_resume_cycle = false;
-    }
-
-    /* outputs and telemetry */
-    for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
-        tel->q_ref[i] = c->q_ref[i];
-        out->q_cmd[i] = q_cmd[i];
-        out->dq_cmd[i] = dq_cmd[i];
-        tel->q_cmd[i] = q_cmd[i];
-        tel->dq_cmd[i] = dq_cmd[i];
-        c->q_ref[i] = q_cmd[i];
-        c->dq_prev[i] = dq_cmd[i];
-        tel->rep_norm += fw_sq(so.rep.dq_bias[i]);
-    }
-    tel->rep_norm = fw_sqrt(tel->rep_norm);
-    out->motion_allowed = motion_ok && so.sup.task_enabled;
-    tel->fault_cause = (uint8_t)c->safety.sup.fault_cause;
-    tel->completed = c->completed;
-    if (st == FW_OK) {
-        tel->p_W_tcp = fw_tf_apply(&cfg->T_W_B, f.T_B_T.p);
-        const fw_mat3_t R_W_T = fw_m3_mul(&cfg->T_W_B.R, &f.T_B_T.R);
-        tel->r_W_tcp = fw_so3_log(&R_W_T);
-    }
-    c->tick = (c->tick < UINT32_MAX) ? c->tick + 1u : c->tick;
+    stage_read_inputs(c, cfg, in, &k);      /* 1     robot state, start */
+    stage_kinematics(c, cfg, in, &k);       /* 2     FK, J on q_ref; new goal */
+    stage_safety(c, cfg, in, &k, tel);      /* 3-4   proximity and supervisor gate */
+    stage_reference(c, cfg, &k, tel);       /* 5     reference sample */
+    stage_task_twist(c, cfg, &k, tel);      /* 6     task twist */
+    stage_ik(c, cfg, &k, tel);              /* 7-10  secondary, projection, saturation, integration */
+    stage_final_gate(c, cfg, &k);           /* 11    safety: is motion allowed? */
+    stage_monitors(c, cfg, &k);             /* 12    runtime monitors */
+    stage_outputs(c, cfg, &k, out);         /* 13    outputs and telemetry */
 
     /* the static budget: compute time of this tick against beta T_c (DESIGN section 3) */
     const uint32_t cycles = fw_hal_cycles() - cycles_start; /* modular: wrap-safe */
     c->overrun_pending = cycles > c->budget_cycles;
     tel->compute_cycles = cycles;
     tel->budget_cycles = c->budget_cycles;
-    tel->monitors = mon | (c->overrun_pending ? FW_CTRL_MON_TICK : 0u);
-    return (st != FW_OK) ? st : ((st_ik != FW_OK) ? st_ik : FW_OK);
+    tel->monitors = k.mon | (c->overrun_pending ? FW_CTRL_MON_TICK : 0u);
+    return (k.st != FW_OK) ? k.st : ((k.st_ik != FW_OK) ? k.st_ik : FW_OK);
 }

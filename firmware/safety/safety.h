@@ -37,7 +37,6 @@ extern "C" {
 #define SAFETY_NUM_BONES 10u          /* skeleton edges checked for length (safety_human.c) */
 #define SAFETY_NUM_HUMAN_CAPSULES 9u  /* 5 limb/torso capsules, head, 2 hands, keep-out */
 #define SAFETY_MAX_PROXIES 24u        /* robot proxies per configuration */
-#define SAFETY_NUM_DEFAULT_PROXIES 14u
 #define SAFETY_NUM_GROUPS 3u          /* Table 2.1: proximal, mid, distal */
 #define SAFETY_DEBOUNCE_MAX 16u       /* release debounce window bound [samples] */
 /* Distance reported when there is nothing to measure against (no person in the cell) [m]. */
@@ -69,47 +68,75 @@ typedef enum {
 
 typedef enum { SAFETY_GROUP_PROXIMAL = 0, SAFETY_GROUP_MID = 1, SAFETY_GROUP_DISTAL = 2 } safety_group_t;
 
-/* Supervisor modes (DESIGN 8, 12.3: the thesis' other names map onto these). */
-typedef enum {
-    SAFETY_MODE_INIT = 0, SAFETY_MODE_TRACK, SAFETY_MODE_CAUTION, SAFETY_MODE_HOLD,
-    SAFETY_MODE_RECOVERY, SAFETY_MODE_FAULT, SAFETY_MODE_COUNT
-} safety_mode_t;
+/* Supervisor modes (DESIGN 8, 12.3: the thesis' other names map onto these): the one list.
+ * The enum, safety_mode_name, the supervisor's per-mode output table (safety_supervisor.c),
+ * safety_mode_moves (the controller's final gate), the Python facts (tools/panda_facts.py) and
+ * the wire check against hrc.lcmt_fw_telemetry MODE_* (fw_host) are generated from it.
+ * Columns:
+ *   task   task progression allowed in the mode (before the final gate: no fault, not in the
+ *          stop band)
+ *   speed  speed_scale law: ZERO, ONE, CAUTION (distance map), RAMP (recovery ramp x CAUTION)
+ *   gain   posture_gain law: ZERO, TRACK, CAUTION, HOLD (RESHAPE policy only), RAMP
+ *   moves  the controller commands the IK result (task, null-space reshaping, repulsion);
+ *          false: the command decelerates to rest (hold-last-safe)
+ * A new mode is a row here plus its transitions in safety_supervisor.c (the compiler asks for
+ * the switch case) and MODE_<name> in lcmtypes/hrc_lcmt_fw_telemetry.lcm (fw_host asserts it). */
+#define SAFETY_MODE_LIST(X)                                      \
+    /*  name      task   speed    gain     moves */               \
+    X(INIT,     false, ZERO,    ZERO,    false) /* first tick */  \
+    X(TRACK,    true,  ONE,     TRACK,   true)                    \
+    X(CAUTION,  true,  CAUTION, CAUTION, true)                    \
+    X(HOLD,     false, ZERO,    HOLD,    true)                    \
+    X(RECOVERY, true,  RAMP,    RAMP,    true)                    \
+    X(FAULT,    false, ZERO,    ZERO,    false)
 
-/* Why: every transition carries one, every rejected frame and every fault condition too. */
-typedef enum {
-    SAFETY_CAUSE_NONE = 0,
-    /* transitions */
-    SAFETY_CAUSE_INIT_DONE,      /* INIT -> HOLD: first clean tick */
-    SAFETY_CAUSE_CAUTION_ENTER,  /* d < r_caution */
-    SAFETY_CAUSE_CAUTION_CLEAR,  /* d > r_caution + h for T_caution */
-    SAFETY_CAUSE_STOP,           /* d <= effective stop radius */
-    SAFETY_CAUSE_RELEASE,        /* d >= effective release radius for T_release */
-    SAFETY_CAUSE_RECOVERY_DONE,  /* ramp complete */
-    SAFETY_CAUSE_RECOVERY_ABORT, /* d fell below the release radius during the ramp */
-    SAFETY_CAUSE_FAULT_CLEARED,  /* FAULT -> HOLD after T_fault_clear clean ticks (+ ack) */
-    /* fault conditions (safety_cause_is_fault) */
-    SAFETY_CAUSE_NO_DATA,        /* no valid human frame yet */
-    SAFETY_CAUSE_STALE,          /* last good frame older than LAT_THR (or late on arrival) */
-    SAFETY_CAUSE_NONFINITE,      /* NaN/Inf in human data or a distance */
-    SAFETY_CAUSE_FRAME_INVALID,  /* the tracker flagged the frame invalid */
-    SAFETY_CAUSE_MISSING_JOINT,  /* a skeleton joint was not tracked */
-    SAFETY_CAUSE_BONE_JUMP,      /* a bone length jumped vs the previous valid frame */
-    SAFETY_CAUSE_BONE_RANGE,     /* a bone length or joint position outside plausible bounds */
-    SAFETY_CAUSE_OUT_OF_ORDER,   /* sequence number or time stamp not increasing */
-    SAFETY_CAUSE_TIME_RANGE,     /* time stamp in the future, or the clock ran backwards */
-    SAFETY_CAUSE_ROBOT_STATE,    /* q / dq non-finite or out of range */
-    SAFETY_CAUSE_INPUT_RANGE,    /* a supervisor input out of range */
-    SAFETY_CAUSE_LOST_TARGET,    /* target validity withdrawn (§2.5.6) */
-    SAFETY_CAUSE_IK_FAIL,        /* IK reported failure */
-    SAFETY_CAUSE_OVERRUN,        /* two consecutive tick overruns (DESIGN 3) */
-    SAFETY_CAUSE_INTERNAL,       /* fault log non-empty, corrupted state, failed computation */
-    SAFETY_CAUSE_CONFIG,         /* invalid configuration */
-    SAFETY_CAUSE_COUNT
-} safety_cause_t;
+#define SAFETY_MODE_ENUM_(name, task, speed, gain, moves) SAFETY_MODE_##name,
+typedef enum { SAFETY_MODE_LIST(SAFETY_MODE_ENUM_) SAFETY_MODE_COUNT } safety_mode_t;
+#undef SAFETY_MODE_ENUM_
+
+/* Why: every transition carries one, every rejected frame and every fault condition too. The
+ * one list (enum, safety_cause_name, safety_cause_is_fault, the Python facts). Columns: name,
+ * the stable name in logs and summaries, fault (true: a fault condition, the supervisor goes to
+ * FAULT; false: the cause of a normal transition). */
+#define SAFETY_CAUSE_LIST(X)                                                                     \
+    X(NONE, "none", false)                                                                       \
+    /* transitions */                                                                            \
+    X(INIT_DONE, "init_done", false)           /* INIT -> HOLD: first clean tick */              \
+    X(CAUTION_ENTER, "caution_enter", false)   /* d < r_caution */                               \
+    X(CAUTION_CLEAR, "caution_clear", false)   /* d > r_caution + h for T_caution */             \
+    X(STOP, "stop", false)                     /* d <= effective stop radius */                  \
+    X(RELEASE, "release", false)               /* d >= effective release radius for T_release */ \
+    X(RECOVERY_DONE, "recovery_done", false)   /* ramp complete */                               \
+    X(RECOVERY_ABORT, "recovery_abort", false) /* d fell below the release radius in the ramp */ \
+    X(FAULT_CLEARED, "fault_cleared", false)   /* FAULT -> HOLD after T_fault_clear (+ ack) */   \
+    /* fault conditions */                                                                       \
+    X(NO_DATA, "no_data", true)                /* no valid human frame yet */                    \
+    X(STALE, "stale", true)                    /* last good frame older than LAT_THR */          \
+    X(NONFINITE, "nonfinite", true)            /* NaN/Inf in human data or a distance */         \
+    X(FRAME_INVALID, "frame_invalid", true)    /* the tracker flagged the frame invalid */       \
+    X(MISSING_JOINT, "missing_joint", true)    /* a skeleton joint was not tracked */            \
+    X(BONE_JUMP, "bone_jump", true)            /* a bone length jumped vs the last valid frame */\
+    X(BONE_RANGE, "bone_range", true)          /* a bone length or joint outside its bounds */   \
+    X(OUT_OF_ORDER, "out_of_order", true)      /* sequence number or stamp not increasing */     \
+    X(TIME_RANGE, "time_range", true)          /* stamp in the future, or the clock went back */ \
+    X(ROBOT_STATE, "robot_state", true)        /* q / dq non-finite or out of range */           \
+    X(INPUT_RANGE, "input_range", true)        /* a supervisor input out of range */             \
+    X(LOST_TARGET, "lost_target", true)        /* target validity withdrawn (§2.5.6) */          \
+    X(IK_FAIL, "ik_fail", true)                /* IK reported failure */                         \
+    X(OVERRUN, "overrun", true)                /* two consecutive tick overruns (DESIGN 3) */    \
+    X(INTERNAL, "internal", true)              /* fault log, corrupted state, failed computing */\
+    X(CONFIG, "config", true)                  /* invalid configuration */
+
+#define SAFETY_CAUSE_ENUM_(name, text, fault) SAFETY_CAUSE_##name,
+typedef enum { SAFETY_CAUSE_LIST(SAFETY_CAUSE_ENUM_) SAFETY_CAUSE_COUNT } safety_cause_t;
+#undef SAFETY_CAUSE_ENUM_
 
 bool safety_cause_is_fault(safety_cause_t c);
 const char *safety_cause_name(safety_cause_t c); /* "stop", "stale", ...; "?" if out of range */
 const char *safety_mode_name(safety_mode_t m);   /* "INIT", "TRACK", ...; "?" if out of range */
+/* The mode's "moves" column: the controller commands the IK result in this mode (false for
+ * every value out of range). */
+bool safety_mode_moves(safety_mode_t m);
 
 /* ------------------------------------------------------------------ shared geometry */
 /* A capsule (sphere when a == b): the points within `radius` of the segment a-b. */
@@ -197,7 +224,10 @@ typedef struct {
     uint8_t group[SAFETY_MAX_PROXIES];       /* group of each proxy */
 } safety_robot_caps_t;
 
-extern const safety_proxy_t SAFETY_DEFAULT_PROXIES[SAFETY_NUM_DEFAULT_PROXIES];
+/* The default proxy table (safety_proxies.c; a proxy more is one row there) and its length,
+ * counted from the table (the build fails when it exceeds SAFETY_MAX_PROXIES). */
+extern const safety_proxy_t SAFETY_DEFAULT_PROXIES[];
+extern const uint32_t SAFETY_NUM_DEFAULT_PROXIES;
 void safety_proxy_cfg_default(safety_proxy_cfg_t *cfg);
 fw_status_t safety_proxy_cfg_check(const safety_proxy_cfg_t *cfg);
 /* Proxies in W: c_W = T_W_B T_B_L c_L. On error every slot is inactive. */

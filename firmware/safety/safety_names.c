@@ -1,22 +1,26 @@
-/* safety_names.c - stable names of the supervisor modes and causes (logs, telemetry, fwcli). */
+/* safety_names.c - names and properties of the supervisor modes and causes, generated from
+ * SAFETY_MODE_LIST and SAFETY_CAUSE_LIST (safety.h): stable names for logs, telemetry, fwcli. */
 #include "safety.h"
 
-static const char *const MODE_NAMES[SAFETY_MODE_COUNT] = {
-    "INIT", "TRACK", "CAUTION", "HOLD", "RECOVERY", "FAULT",
-};
+#define MODE_NAME_(name, task, speed, gain, moves) #name,
+static const char *const MODE_NAMES[SAFETY_MODE_COUNT] = {SAFETY_MODE_LIST(MODE_NAME_)};
+#undef MODE_NAME_
 
-static const char *const CAUSE_NAMES[SAFETY_CAUSE_COUNT] = {
-    "none",          "init_done",     "caution_enter", "caution_clear", "stop",
-    "release",       "recovery_done", "recovery_abort", "fault_cleared", "no_data",
-    "stale",         "nonfinite",     "frame_invalid", "missing_joint", "bone_jump",
-    "bone_range",    "out_of_order",  "time_range",    "robot_state",   "input_range",
-    "lost_target",   "ik_fail",       "overrun",       "internal",      "config",
-};
+#define MODE_MOVES_(name, task, speed, gain, moves) (moves),
+static const bool MODE_MOVES[SAFETY_MODE_COUNT] = {SAFETY_MODE_LIST(MODE_MOVES_)};
+#undef MODE_MOVES_
+
+#define CAUSE_NAME_(name, text, fault) text,
+static const char *const CAUSE_NAMES[SAFETY_CAUSE_COUNT] = {SAFETY_CAUSE_LIST(CAUSE_NAME_)};
+#undef CAUSE_NAME_
+
+#define CAUSE_FAULT_(name, text, fault) (fault),
+static const bool CAUSE_IS_FAULT[SAFETY_CAUSE_COUNT] = {SAFETY_CAUSE_LIST(CAUSE_FAULT_)};
+#undef CAUSE_FAULT_
 
 bool safety_cause_is_fault(safety_cause_t c)
 {
-    return ((uint32_t)c >= (uint32_t)SAFETY_CAUSE_NO_DATA) &&
-           ((uint32_t)c < (uint32_t)SAFETY_CAUSE_COUNT);
+    return ((uint32_t)c < (uint32_t)SAFETY_CAUSE_COUNT) && CAUSE_IS_FAULT[c];
 }
 
 const char *safety_cause_name(safety_cause_t c)
@@ -27,4 +31,9 @@ const char *safety_cause_name(safety_cause_t c)
 const char *safety_mode_name(safety_mode_t m)
 {
     return ((uint32_t)m < (uint32_t)SAFETY_MODE_COUNT) ? MODE_NAMES[m] : "?";
+}
+
+bool safety_mode_moves(safety_mode_t m)
+{
+    return ((uint32_t)m < (uint32_t)SAFETY_MODE_COUNT) && MODE_MOVES[m];
 }

@@ -36,7 +36,7 @@
 #define G_DIST ((uint8_t)SAFETY_GROUP_DISTAL)
 
 /* Coordinates in the link frame [m]; "env" names the panda_geometry capsule it contains. */
-const safety_proxy_t SAFETY_DEFAULT_PROXIES[SAFETY_NUM_DEFAULT_PROXIES] = {
+const safety_proxy_t SAFETY_DEFAULT_PROXIES[] = {
     /* group proximal: base, links 1-2 (Table 2.1 "Link 1-2", plus the fixed base) */
     PROXY(0u, G_PROX, 0.0, 0.0, 0.08, 0.0, 0.0, 0.14, 0.11),     /* env base housing r 0.09 */
     PROXY(1u, G_PROX, 0.0, 0.0, -0.19, 0.0, 0.0, -0.05, 0.09),   /* env shoulder column r 0.07 */
@@ -56,14 +56,20 @@ const safety_proxy_t SAFETY_DEFAULT_PROXIES[SAFETY_NUM_DEFAULT_PROXIES] = {
     PROXY(7u, G_DIST, -0.0424, -0.0424, 0.152, 0.0424, 0.0424, 0.152, 0.075), /* Franka hand */
 };
 
+/* The table's length, from the table itself: a new proxy is one row above. */
+#define N_DEFAULT ((uint32_t)(sizeof SAFETY_DEFAULT_PROXIES / sizeof SAFETY_DEFAULT_PROXIES[0]))
+_Static_assert((N_DEFAULT >= 1u) && (N_DEFAULT <= SAFETY_MAX_PROXIES),
+               "the default proxy table must fit safety_proxy_cfg_t (SAFETY_MAX_PROXIES)");
+const uint32_t SAFETY_NUM_DEFAULT_PROXIES = N_DEFAULT;
+
 void safety_proxy_cfg_default(safety_proxy_cfg_t *cfg)
 {
     if (cfg == NULL) {
         return;
     }
-    cfg->n = SAFETY_NUM_DEFAULT_PROXIES;
+    cfg->n = N_DEFAULT;
     for (uint32_t i = 0u; i < SAFETY_MAX_PROXIES; i++) {
-        if (i < SAFETY_NUM_DEFAULT_PROXIES) {
+        if (i < N_DEFAULT) {
             cfg->p[i] = SAFETY_DEFAULT_PROXIES[i];
         } else {
             cfg->p[i] = SAFETY_DEFAULT_PROXIES[0]; /* unused slot, ignored (i >= n) */

@@ -47,15 +47,10 @@ typedef struct {
     gain_kind_t gain;   /* posture_gain law */
 } mode_row_t;
 
-/* Per-mode outputs (§2.5.3). */
-static const mode_row_t MODE_TABLE[SAFETY_MODE_COUNT] = {
-    {false, SPEED_ZERO, GAIN_ZERO},    /* INIT */
-    {true, SPEED_ONE, GAIN_TRACK},     /* TRACK */
-    {true, SPEED_CAUTION, GAIN_CAUTION}, /* CAUTION */
-    {false, SPEED_ZERO, GAIN_HOLD},    /* HOLD */
-    {true, SPEED_RAMP, GAIN_RAMP},     /* RECOVERY */
-    {false, SPEED_ZERO, GAIN_ZERO},    /* FAULT */
-};
+/* Per-mode outputs (§2.5.3): the task, speed and gain columns of SAFETY_MODE_LIST (safety.h). */
+#define MODE_ROW_(name, task, speed, gain, moves) {(task), SPEED_##speed, GAIN_##gain},
+static const mode_row_t MODE_TABLE[SAFETY_MODE_COUNT] = {SAFETY_MODE_LIST(MODE_ROW_)};
+#undef MODE_ROW_
 
 static uint32_t sat_inc(uint32_t x) { return (x < UINT32_MAX) ? (x + 1u) : x; }
 

@@ -52,10 +52,6 @@ void fwsim_csv_row(FILE *f, sha256_t *hash, const fw_ctrl_telemetry_t *t)
     }
 }
 
-static const char *const MONITOR_NAMES[] = {"MON_TICK", "OVERRUN", "MON_STREAM", "MON_ROBOT",
-                                            "IK_FAIL", "SAT_PERSIST", "LEAK_EVT", "RESUME_OK",
-                                            "QDDOT", "TRACK_ERR", "TARGET"};
-
 int fwsim_write_summary(const char *path, const char *scenario_path, const fw_ctrl_cfg_t *cfg,
                         const sim_metrics_t *m, const char *telemetry_sha256)
 {
@@ -113,9 +109,9 @@ int fwsim_write_summary(const char *path, const char *scenario_path, const fw_ct
         cJSON_AddItemToArray(binds, cJSON_CreateNumber(m->joint_speed_binds[i]));
     }
     cJSON *mons = cJSON_AddArrayToObject(o, "monitors_seen");
-    for (unsigned b = 0; b < sizeof MONITOR_NAMES / sizeof MONITOR_NAMES[0]; b++) {
+    for (unsigned b = 0; b < 32u; b++) {
         if (m->monitors_seen & (1u << b)) {
-            cJSON_AddItemToArray(mons, cJSON_CreateString(MONITOR_NAMES[b]));
+            cJSON_AddItemToArray(mons, cJSON_CreateString(fw_ctrl_monitor_name(1u << b)));
         }
     }
     cJSON_AddStringToObject(o, "telemetry_sha256", telemetry_sha256);
