@@ -133,7 +133,7 @@ typedef struct {
     uint32_t tick;                 /* tick index since init [ticks] */
     fw_real t;                     /* tick * dt [s] */
     uint8_t mode;                  /* safety_mode_t after this tick */
-    uint8_t mode_from;             /* safety_mode_t before this tick */
+    uint8_t mode_prev;             /* safety_mode_t before this tick */
     uint8_t cause;                 /* safety_cause_t of a transition this tick (0: none) */
     uint8_t fault_cause;           /* latest fault condition (safety_cause_t) */
     bool task_enabled;             /* supervisor gate */
@@ -141,8 +141,12 @@ typedef struct {
     fw_real speed_scale;           /* supervisor speed scale [0, 1] */
     fw_real posture_gain;          /* supervisor posture gain [-] */
     uint32_t sup_flags;            /* SAFETY_FLAG_* */
-    fw_real d_min_raw;             /* raw minimum human-robot distance [m] (SAFETY_D_FAR: none) */
-    fw_real d_cond;                /* conditioned minimum distance [m] */
+    union {
+        fw_real d_raw;             /* raw minimum human-robot distance [m] (SAFETY_D_FAR: none) */
+        fw_real d_min_raw;         /* transitional alias of d_raw for bench/ (issue 20): remove
+                                      once bench_passes.c and bench_tick.c read d_raw */
+    };
+    fw_real d_min;                 /* conditioned minimum distance, the supervisor's input [m] */
     fw_real r_stop_eff;            /* effective stop radius max(r_stop, S_p) [m] */
     fw_real r_release_eff;         /* release radius the supervisor used [m] */
     fw_real S_p;                   /* ISO/TS 15066 protective separation distance [m] */

@@ -144,14 +144,14 @@ static void fill_ik_telemetry(const ik_out_t *io, fw_ctrl_telemetry_t *tel)
 static void fill_safety_telemetry(const safety_out_t *so, fw_ctrl_telemetry_t *tel)
 {
     tel->mode = (uint8_t)so->sup.mode;
-    tel->mode_from = (uint8_t)so->sup.from;
+    tel->mode_prev = (uint8_t)so->sup.from;
     tel->cause = (uint8_t)so->sup.cause;
     tel->task_enabled = so->sup.task_enabled;
     tel->speed_scale = so->sup.speed_scale;
     tel->posture_gain = so->sup.posture_gain;
     tel->sup_flags = so->sup.flags;
-    tel->d_min_raw = so->dist.min.d;
-    tel->d_cond = so->d_cond;
+    tel->d_raw = so->dist.min.d;
+    tel->d_min = so->d_cond;
     tel->r_stop_eff = FW_R(1e-6) * (fw_real)so->sup.r_stop_eff_um;
     tel->r_release_eff = FW_R(1e-6) * (fw_real)so->sup.r_release_eff_um;
     tel->S_p = so->sp.S_p;

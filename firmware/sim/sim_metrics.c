@@ -53,13 +53,13 @@ void sim_metrics_init(sim_metrics_t *m, fw_real dt)
 
 static void add_transition(sim_metrics_t *m, const fw_ctrl_telemetry_t *t)
 {
-    if (t->mode == t->mode_from) {
+    if (t->mode == t->mode_prev) {
         return;
     }
     if (m->n_transitions < SIM_MAX_TRANSITIONS) {
         sim_transition_t *x = &m->transitions[m->n_transitions];
         x->tick = t->tick;
-        x->from = t->mode_from;
+        x->from = t->mode_prev;
         x->to = t->mode;
         x->cause = t->cause;
     }
@@ -67,7 +67,7 @@ static void add_transition(sim_metrics_t *m, const fw_ctrl_telemetry_t *t)
     if (t->mode == (uint8_t)SAFETY_MODE_HOLD) {
         m->n_holds++;
         /* the start-up HOLD (INIT -> HOLD) is not a stop */
-        if ((t->mode_from != (uint8_t)SAFETY_MODE_INIT) && (m->t_first_stop < FW_R(0.0))) {
+        if ((t->mode_prev != (uint8_t)SAFETY_MODE_INIT) && (m->t_first_stop < FW_R(0.0))) {
             m->t_first_stop = t->t;
         }
     }
@@ -95,8 +95,8 @@ void sim_metrics_add(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ctrl_t
         m->completed = true;
         m->t_complete = t->t;
     }
-    m->d_min = fw_min(m->d_min, t->d_min_raw);
-    m->d_cond_min = fw_min(m->d_cond_min, t->d_cond);
+    m->d_min = fw_min(m->d_min, t->d_raw);
+    m->d_cond_min = fw_min(m->d_cond_min, t->d_min);
     m->ticks_hold += (t->mode == (uint8_t)SAFETY_MODE_HOLD) ? 1u : 0u;
     m->ticks_stop_band += ((t->sup_flags & SAFETY_FLAG_STOP_BAND) != 0u) ? 1u : 0u;
     m->kappa_max = fw_max(m->kappa_max, t->kappa);

@@ -6,7 +6,7 @@
 
 typedef struct {
     sim_metrics_t m;
-    uint32_t stop_band_violations;  /* ticks with d_cond <= r_stop_eff but task enabled or not HOLD/FAULT */
+    uint32_t stop_band_violations;  /* ticks with d_min <= r_stop_eff but task enabled or not HOLD/FAULT */
     uint32_t early_releases;        /* HOLD -> RECOVERY without T_release of d >= r_release before */
     uint32_t s_moved_in_hold;       /* ticks at rest in HOLD whose s changed */
     double ddq_max_ratio;           /* max |d dq_i / dt| / ddq_stop_i */
@@ -24,26 +24,26 @@ static void run_with_person(uint32_t sc, fw_real dt, bool repulsion, human_run_t
     memset(r, 0, sizeof *r);
     sim_metrics_init(&r->m, dt);
     const uint32_t n_max = (uint32_t)((sc == 5u ? 12.0 : 30.0) / (double)dt);
-    uint32_t clear_run = 0;    /* consecutive ticks with d_cond >= release radius */
+    uint32_t clear_run = 0;    /* consecutive ticks with d_min >= release radius */
     double s_prev = 0.0, dq_prev[7] = {0};
     for (uint32_t k = 0; k < n_max; k++) {
         const fw_ctrl_telemetry_t *t = loop_tick(&L);
         sim_metrics_add(&r->m, &L.cfg, t);
         /* the stop: on the very tick the conditioned distance reaches the stop radius */
-        if (t->d_cond <= t->r_stop_eff) {
+        if (t->d_min <= t->r_stop_eff) {
             if (t->task_enabled || (t->mode != SAFETY_MODE_HOLD && t->mode != SAFETY_MODE_FAULT)) {
                 r->stop_band_violations++;
-                print_message("S%u dt=%g tick %u: d_cond %.4f <= r_eff %.4f but mode %s task %d\n", sc, (double)dt, k,
-                              (double)t->d_cond, (double)t->r_stop_eff, safety_mode_name(t->mode), t->task_enabled);
+                print_message("S%u dt=%g tick %u: d_min %.4f <= r_eff %.4f but mode %s task %d\n", sc, (double)dt, k,
+                              (double)t->d_min, (double)t->r_stop_eff, safety_mode_name(t->mode), t->task_enabled);
             }
         }
         /* release only after T_release of continuous clearance (this tick's counts) */
-        clear_run = (t->d_cond >= t->r_release_eff - FW_R(1e-6)) ? clear_run + 1 : 0;
-        if (t->mode_from == SAFETY_MODE_HOLD && t->mode == SAFETY_MODE_RECOVERY && clear_run < sup.t_release_ticks) {
+        clear_run = (t->d_min >= t->r_release_eff - FW_R(1e-6)) ? clear_run + 1 : 0;
+        if (t->mode_prev == SAFETY_MODE_HOLD && t->mode == SAFETY_MODE_RECOVERY && clear_run < sup.t_release_ticks) {
             r->early_releases++;
         }
         /* during HOLD at rest, no progress: s bit-frozen */
-        if (t->mode == SAFETY_MODE_HOLD && t->mode_from == SAFETY_MODE_HOLD && t->sdot == 0 && (double)t->s != s_prev &&
+        if (t->mode == SAFETY_MODE_HOLD && t->mode_prev == SAFETY_MODE_HOLD && t->sdot == 0 && (double)t->s != s_prev &&
             sc == 4u) {
             r->s_moved_in_hold++;
         }
@@ -53,7 +53,7 @@ static void run_with_person(uint32_t sc, fw_real dt, bool repulsion, human_run_t
             r->ddq_max_ratio = fmax(r->ddq_max_ratio, a / (double)L.cfg.ddq_stop[i]);
             dq_prev[i] = (double)t->dq_cmd[i];
         }
-        if (t->mode == SAFETY_MODE_HOLD && t->mode_from != SAFETY_MODE_HOLD && t->mode_from != SAFETY_MODE_INIT) {
+        if (t->mode == SAFETY_MODE_HOLD && t->mode_prev != SAFETY_MODE_HOLD && t->mode_prev != SAFETY_MODE_INIT) {
             r->holds_after_start++;
         }
         if (t->completed && sc != 5u) {

@@ -47,7 +47,7 @@ void golden_suite_s4(void)
             golden_xint("s4.mode", c, 0, g_out.tel.mode);
             golden_xint("s4.cause", c, 0, g_out.tel.cause);
             golden_reals("s4.q_cmd", c, g_out.q_cmd, PANDA_NUM_JOINTS);
-            golden_real("s4.d_cond", c, 0, g_out.tel.d_cond);
+            golden_real("s4.d_cond", c, 0, g_out.tel.d_min);
         }
     }
 }

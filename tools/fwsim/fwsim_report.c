@@ -33,7 +33,7 @@ void fwsim_csv_row(FILE *f, sha256_t *hash, const fw_ctrl_telemetry_t *t)
     int n = snprintf(line, sizeof line, "%u,%.17g,%s,%s,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
                      t->tick, (double)t->t, safety_mode_name((safety_mode_t)t->mode),
                      safety_cause_name((safety_cause_t)t->cause), t->task_enabled ? 1 : 0, (double)t->speed_scale,
-                     (double)t->d_min_raw, (double)t->d_cond, (double)t->r_stop_eff, (double)t->S_p, (double)t->s,
+                     (double)t->d_raw, (double)t->d_min, (double)t->r_stop_eff, (double)t->S_p, (double)t->s,
                      (double)t->sdot, (double)t->d_goal, (double)t->p_W_tcp.v[0], (double)t->p_W_tcp.v[1],
                      (double)t->p_W_tcp.v[2]);
     for (int i = 0; i < 7; i++) {

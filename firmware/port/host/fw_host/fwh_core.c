@@ -116,23 +116,16 @@ static int32_t sat_flags(uint32_t ik)
     return f;
 }
 
-/* Monitor bits of the wire type; the firmware's other monitors ride above bit 7. */
+/* Monitor bits of the wire type: FW_CTRL_MON_<name> -> MON_<name>, for every row of
+ * FW_CTRL_MON_LIST (a firmware monitor without its wire constant does not compile). */
+#define WIRE_MON_(name, bit, what) f |= ((m & FW_CTRL_MON_##name) != 0u) ? HRC_LCMT_FW_TELEMETRY_MON_##name : 0;
 static int32_t mon_flags(uint32_t m)
 {
     int32_t f = 0;
-    f |= (m & FW_CTRL_MON_TICK) ? HRC_LCMT_FW_TELEMETRY_MON_TICK : 0;
-    f |= (m & FW_CTRL_MON_STREAM) ? HRC_LCMT_FW_TELEMETRY_MON_STREAM : 0;
-    f |= (m & FW_CTRL_MON_IK_FAIL) ? HRC_LCMT_FW_TELEMETRY_IK_FAIL : 0;
-    f |= (m & FW_CTRL_MON_SAT_PERSIST) ? HRC_LCMT_FW_TELEMETRY_SAT_PERSIST : 0;
-    f |= (m & FW_CTRL_MON_LEAK_EVT) ? HRC_LCMT_FW_TELEMETRY_LEAK_EVT : 0;
-    f |= (m & FW_CTRL_MON_RESUME_OK) ? HRC_LCMT_FW_TELEMETRY_RESUME_OK : 0;
-    f |= (m & FW_CTRL_MON_OVERRUN) ? HRC_LCMT_FW_TELEMETRY_OVERRUN : 0;
-    f |= (m & FW_CTRL_MON_ROBOT) ? 128 : 0;
-    f |= (m & FW_CTRL_MON_QDDOT) ? 256 : 0;
-    f |= (m & FW_CTRL_MON_TRACK_ERR) ? 512 : 0;
-    f |= (m & FW_CTRL_MON_TARGET) ? 1024 : 0;
+    FW_CTRL_MON_LIST(WIRE_MON_)
     return f;
 }
+#undef WIRE_MON_
 
 static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_real dq_meas[7], fw_status_t st,
                    fwh_out_t *o)
@@ -163,7 +156,7 @@ static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_re
     m.period = (double)h->sc.ctrl.dt;
     m.scenario = (int8_t)h->sc.ctrl.scenario;
     m.mode = (int8_t)t->mode;
-    m.mode_prev = (int8_t)t->mode_from;
+    m.mode_prev = (int8_t)t->mode_prev;
     m.cause = t->cause;
     m.task_enabled = t->task_enabled ? 1 : 0;
     m.speed_scale = (double)t->speed_scale;
@@ -171,10 +164,10 @@ static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_re
     m.human_ok = ((t->monitors & FW_CTRL_MON_STREAM) == 0u) ? 1 : 0;
     m.skeleton_seq = h->skel_last_seq;
     m.skeleton_age = (h->skel_last_seq >= 0) ? 1e-6 * (double)(utime - h->frame.t_us) : NAN;
-    const bool person = t->d_min_raw < SAFETY_D_FAR;
-    m.d_raw = person ? (double)t->d_min_raw : NAN;
-    m.d_min = person ? (double)t->d_cond : NAN;
-    m.d_min_um = person ? (int32_t)lround(1e6 * (double)t->d_cond) : INT32_MAX;
+    const bool person = t->d_raw < SAFETY_D_FAR;
+    m.d_raw = person ? (double)t->d_raw : NAN;
+    m.d_min = person ? (double)t->d_min : NAN;
+    m.d_min_um = person ? (int32_t)lround(1e6 * (double)t->d_min) : INT32_MAX;
     m.s_p = (double)t->S_p;
     m.r_stop_eff = (double)t->r_stop_eff;
     for (int i = 0; i < 3; i++) {
@@ -183,7 +176,7 @@ static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_re
         m.p_W_tcp[i] = (double)t->p_W_tcp.v[i];
         m.p_W_ref[i] = (double)t->p_W_des.v[i];
     }
-    m.witness_robot_group = person ? (int8_t)t->w_link : -1;
+    m.witness_robot_link = person ? (int8_t)t->w_link : -1;
     m.witness_human_capsule = person ? (int8_t)t->w_capsule : -1;
     m.v_r = (double)t->v_r;
     const bool lspb = (h->sc.ctrl.task == FW_CTRL_TASK_LSPB);
