@@ -4,7 +4,8 @@
 #   make test     build and run every test: double, float and ASan+UBSan builds
 #   make target   cross-compile the firmware cores for a Cortex-M7 (float) and print sizes
 #   make lint     cppcheck (+ MISRA addon) and the strict warning set over firmware/
-#   make urdf     regenerate data/panda.urdf from the firmware's model constants
+#   make urdf     regenerate data/panda.urdf, tools/panda_facts.py and tools/hrc_channels.py from the
+#                 firmware's constants and lcmtypes/hrc_channels.h
 #   make deps     install missing Debian packages (the other targets do this themselves)
 #   make clean
 #
@@ -155,10 +156,10 @@ $(BUILD)/bin/fwcli: $(FWCLI_SRCS) $(wildcard tools/fwcli/*.h) $(BUILD)/host/libf
 	@echo "  CC  [tool] $@"
 	$(Q)$(CC) $(TOOL_CFLAGS) $(FWCLI_SRCS) $(BUILD)/host/libfw.a $(CJSON_LIBS) -lm -o $@
 
-$(BUILD)/bin/urdfgen: $(URDFGEN_SRCS) $(BUILD)/host/libfw.a
+$(BUILD)/bin/urdfgen: $(URDFGEN_SRCS) $(wildcard tools/urdfgen/*.h) lcmtypes/hrc_channels.h $(BUILD)/host/libfw.a
 	@mkdir -p $(@D)
 	@echo "  CC  [tool] $@"
-	$(Q)$(CC) $(TOOL_CFLAGS) $(URDFGEN_SRCS) $(BUILD)/host/libfw.a -lm -o $@
+	$(Q)$(CC) $(TOOL_CFLAGS) -Ilcmtypes $(URDFGEN_SRCS) $(BUILD)/host/libfw.a -lm -o $@
 
 FWSIM_SRCS := $(sort $(wildcard tools/fwsim/*.c))
 
@@ -171,9 +172,11 @@ $(BUILD)/bin/fwsim: $(FWSIM_SRCS) $(wildcard tools/fwsim/*.h) $(BUILD)/host/libf
 TOOLS := $(if $(FW_FULL),$(if $(FWCLI_SRCS),$(BUILD)/bin/fwcli) $(if $(FWSIM_SRCS),$(BUILD)/bin/fwsim)) \
          $(if $(URDFGEN_SRCS),$(BUILD)/bin/urdfgen)
 
+# The generated files (committed): urdfgen's output for each, by the option that writes it.
+GENERATED := data/panda.urdf: tools/panda_facts.py:--python tools/hrc_channels.py:--channels
+
 urdf: check-deps $(BUILD)/bin/urdfgen
-	$(BUILD)/bin/urdfgen > data/panda.urdf
-	@echo "wrote data/panda.urdf"
+	@for g in $(GENERATED); do $(BUILD)/bin/urdfgen $${g#*:} > $${g%%:*} && echo "wrote $${g%%:*}"; done
 
 # Second expansion: HOST_EXTRA is appended to by mk/*.mk, which are included at the end.
 .SECONDEXPANSION:
@@ -187,9 +190,9 @@ test: check-deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(ALL_TESTS) $(TOOLS) $(HOST_EXTRA) $(BUILD)/host/libfw.a \
 	  $(BUILD)/float/libfw.a
 	@scripts/check_fw_symbols.sh $(host_FW_OBJS) $(float_FW_OBJS)
-	@$(BUILD)/bin/urdfgen | cmp -s - data/panda.urdf && \
-	  echo "urdf: data/panda.urdf matches the firmware model (tools/urdfgen)" || \
-	  { echo "urdf: data/panda.urdf is stale or edited by hand: run make urdf"; exit 1; }
+	@for g in $(GENERATED); do f=$${g%%:*}; $(BUILD)/bin/urdfgen $${g#*:} | cmp -s - $$f && \
+	  echo "urdf: $$f matches the firmware (tools/urdfgen $${g#*:})" || \
+	  { echo "urdf: $$f is stale or edited by hand: run make urdf"; exit 1; }; done
 	@FW_BUILD=$(BUILD) FWCLI=$(BUILD)/bin/fwcli FWSIM=$(BUILD)/bin/fwsim EXTRA_TEST_SCRIPTS='$(EXTRA_TEST_SCRIPTS)' \
 	  scripts/run_tests.sh $(ALL_TESTS)
 

@@ -6,14 +6,15 @@
 #include <cerrno>
 #include <vector>
 
+#include "hrc_channels.h"
 #include "hrc_crc.h"
 
 namespace hostsim {
 
-const char *const kChannelStatus = "PANDA_STATUS";
-const char *const kChannelCommand = "PANDA_COMMAND";
-const char *const kChannelSkeleton = "HUMAN_SKELETON";
-const char *const kChannelTruth = "SIM_TRUTH";
+const char *const kChannelStatus = HRC_CHANNEL_PANDA_STATUS;
+const char *const kChannelCommand = HRC_CHANNEL_PANDA_COMMAND;
+const char *const kChannelSkeleton = HRC_CHANNEL_HUMAN_SKELETON;
+const char *const kChannelTruth = HRC_CHANNEL_SIM_TRUTH;
 
 namespace {
 

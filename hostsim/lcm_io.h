@@ -21,10 +21,11 @@
 namespace hostsim {
 
 // Channel names (DESIGN section 10).
-extern const char *const kChannelStatus;   // "PANDA_STATUS"
-extern const char *const kChannelCommand;  // "PANDA_COMMAND"
-extern const char *const kChannelSkeleton; // "HUMAN_SKELETON"
-extern const char *const kChannelTruth;    // "SIM_TRUTH"
+// The channel names of lcmtypes/hrc_channels.h (the one place they are written).
+extern const char *const kChannelStatus;   // HRC_CHANNEL_PANDA_STATUS
+extern const char *const kChannelCommand;  // HRC_CHANNEL_PANDA_COMMAND
+extern const char *const kChannelSkeleton; // HRC_CHANNEL_HUMAN_SKELETON
+extern const char *const kChannelTruth;    // HRC_CHANNEL_SIM_TRUTH
 
 class LcmIo {
 public:

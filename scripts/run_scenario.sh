@@ -18,6 +18,8 @@ esac
 # What hostsim needs from the scenario: q0, trace, phase, duration, period, seed.
 eval "$("$VENV_PY" - "$SC_FILE" <<'PY'
 import configparser, shlex, sys
+sys.path.insert(0, 'tools')
+from panda_facts import Q_READY  # Franka's ready pose, generated from firmware/kin
 c = configparser.ConfigParser(inline_comment_prefixes=('#',))
 c.read(sys.argv[1])
 g = lambda s, k, d: c.get(s, k, fallback=d).strip()
@@ -25,7 +27,7 @@ source = g('human', 'source', 'none')
 trace = g('human', 'trace', 'none') if source == 'trace' else ''
 if source == 'synthetic':
     sys.exit("run: the scenario's person is synthetic (fwsim only); make run needs human.source = trace")
-vals = dict(Q0=g('scene', 'q0_rad', '0,-0.785398163,0,-2.35619449,0,1.57079633,0.785398163').replace(' ', ''),
+vals = dict(Q0=g('scene', 'q0_rad', ','.join(repr(q) for q in Q_READY)).replace(' ', ''),
             TRACE=trace, PHASE=g('human', 'phase_s', '0'), DURATION=g('scenario', 'duration_s', '30'),
             PERIOD=g('timing', 'period_s', '0.001'), SEED=g('scenario', 'seed', '1'))
 for k, v in vals.items():

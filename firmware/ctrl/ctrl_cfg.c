@@ -7,20 +7,17 @@
 static const fw_real GOAL_S1_W[3] = {FW_R(0.650), FW_R(-0.300), FW_R(0.900)};
 static const fw_real GOAL_S3_W[3] = {FW_R(0.468), FW_R(-0.360), FW_R(1.300)};
 
-/* Posture reference: Franka's "ready" pose (0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4). The thesis'
- * Q_REST = [NaN, 0.10, -0.60, 0.20, NaN, 0, 0] is in CoppeliaSim's joint offsets (its q4 = 0.20
- * is outside the Panda's q4 range); we keep its NaN pattern: joints 1 and 5 are not pulled. */
-static const fw_real Q_REST[FW_CTRL_NJ] = {FW_R(0.0), FW_R(-0.785398163), FW_R(0.0), FW_R(-2.35619449),
-                                           FW_R(0.0), FW_R(1.57079633), FW_R(0.785398163)};
-
 static void ik_defaults(fw_ctrl_cfg_t *cfg, fw_real dt)
 {
     cfg->ik = ik_cfg_default();
     cfg->ik.dt = dt;
     /* S1-S4: translational primary J_lin (Table 6.1); S5: the full 6x7 lock (§4.5). */
     cfg->ik.task = (cfg->task == FW_CTRL_TASK_FIXED_TCP) ? IK_TASK_FULL : IK_TASK_TRANSLATION;
+    /* Posture reference: ik_cfg_default's q_rest, Franka's ready pose PANDA_Q_READY. The thesis'
+     * Q_REST = [NaN, 0.10, -0.60, 0.20, NaN, 0, 0] is in CoppeliaSim's joint offsets (its q4 =
+     * 0.20 is outside the Panda's q4 range); we keep its NaN pattern: joints 1 and 5 are not
+     * pulled. */
     for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
-        cfg->ik.q_rest[i] = Q_REST[i];
         /* Table 6.2 posture K = 0.08 1/s, cap 0.10 rad/s; joints 1 and 5 free (NaN in Q_REST). */
         cfg->ik.k_post[i] = ((i == 0u) || (i == 4u)) ? FW_R(0.0) : FW_R(0.08);
         cfg->ik.dq_cap[i] = FW_R(1.0);              /* Table 6.2: 1.0 rad/s */

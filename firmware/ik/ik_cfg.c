@@ -13,7 +13,7 @@
  *   sigma_floor     1e-6: bounds the gain of a weak direction by floor / lambda^2 <= 0.01.
  *   rank            automatic tolerance max(m, n) eps s_0 (sigma_rank = 0).
  *   leak            LEAK_THR 1e-6 (DESIGN section 8), lambda_leak 0.05 (§4.4.7: 0 < l << 1).
- *   posture         q_rest = Franka's "ready" pose (0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4), inside
+ *   posture         q_rest = Franka's "ready" pose PANDA_Q_READY (panda_model.h), inside
  *                   all limits (the thesis' Table 6.2 q_rest has q4 = 0.20, outside joint 4's
  *                   [-3.0718, -0.0698]); K_post 0.08 1/s and cap 0.10 rad/s (Table 6.2).
  *   barrier         0.15 rad band, 0.3 rad/s at the limit.
@@ -26,9 +26,6 @@
 
 ik_cfg_t ik_cfg_default(void)
 {
-    static const fw_real q_ready[PANDA_NUM_JOINTS] = {
-        FW_R(0.0), FW_R(-0.785398163397448), FW_R(0.0), FW_R(-2.35619449019234),
-        FW_R(0.0), FW_R(1.5707963267949),    FW_R(0.785398163397448)};
     ik_cfg_t c;
     c.task = IK_TASK_FULL;
     c.task_w_p = FW_R(1.0);
@@ -52,7 +49,7 @@ ik_cfg_t ik_cfg_default(void)
     c.dt = FW_R(0.001);
     for (uint32_t i = 0u; i < PANDA_NUM_JOINTS; i++) {
         c.joint_w[i] = FW_R(1.0);
-        c.q_rest[i] = q_ready[i];
+        c.q_rest[i] = PANDA_Q_READY[i];
         c.k_post[i] = FW_R(0.08);
         c.dq_cap[i] = FW_R(1.0);
     }

@@ -28,6 +28,11 @@ const panda_joint_limit_t PANDA_JOINT_LIMITS[PANDA_NUM_JOINTS] = {
     {FW_R(-2.8973), FW_R(2.8973), FW_R(2.61), FW_R(20.0), FW_R(10000.0)},
 };
 
+/* The ready pose (panda_model.h). */
+const fw_real PANDA_Q_READY[PANDA_NUM_JOINTS] = {
+    FW_R(0.0), FW_R(-0.785398163), FW_R(0.0), FW_R(-2.35619449), FW_R(0.0), FW_R(1.57079633), FW_R(0.785398163),
+};
+
 /* Franka's published Cartesian limits. */
 const panda_cartesian_limit_t PANDA_CARTESIAN_LIMITS = {
     FW_R(1.7),   /* v_max [m/s] */

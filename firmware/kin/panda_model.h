@@ -8,6 +8,10 @@
  * prints the standard-DH matrix for them, which is wrong for these parameters (DESIGN 12.1).
  *
  * Joint and Cartesian limits: Franka's published limits, thesis Table 3.1.
+ *
+ * These tables are the one definition of the robot's facts: data/panda.urdf and the Python
+ * tools' tools/panda_facts.py are generated from them (tools/urdfgen, make urdf), and make test
+ * fails when either is stale.
  */
 #ifndef PANDA_MODEL_H
 #define PANDA_MODEL_H
@@ -49,6 +53,11 @@ extern const panda_mdh_t PANDA_MDH[PANDA_NUM_JOINTS];
 extern const fw_real PANDA_D_FLANGE; /* flange offset along z_7 [m] */
 extern const panda_joint_limit_t PANDA_JOINT_LIMITS[PANDA_NUM_JOINTS];
 extern const panda_cartesian_limit_t PANDA_CARTESIAN_LIMITS;
+/* Franka's "ready" pose (0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4) [rad] (libfranka's examples start
+ * there), written to 9 significant digits as the scenario files give it: the start posture of
+ * the scenarios, the target image and the tests, and the IK posture reference. Inside every
+ * joint's limits. */
+extern const fw_real PANDA_Q_READY[PANDA_NUM_JOINTS];
 
 /* FW_OK when every q_i is finite and inside [q_min - tol, q_max + tol];
  * FW_ERR_NANINF for a non-finite entry, FW_ERR_RANGE for an entry outside the limits. */

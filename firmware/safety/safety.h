@@ -39,6 +39,10 @@ extern "C" {
 #define SAFETY_MAX_PROXIES 24u        /* robot proxies per configuration */
 #define SAFETY_NUM_GROUPS 3u          /* Table 2.1: proximal, mid, distal */
 #define SAFETY_DEBOUNCE_MAX 16u       /* release debounce window bound [samples] */
+/* The fixed stop radius r_stop [m] (Table 4.1, §6.1.5): the one default of both the supervisor
+ * (safety_sup_params_t.r_stop) and S_p (safety_sp_cfg_t.r_stop), which safety_init requires
+ * equal. */
+#define SAFETY_R_STOP_DEFAULT_M FW_R(0.25)
 /* Distance reported when there is nothing to measure against (no person in the cell) [m]. */
 #define SAFETY_D_FAR FW_R(100.0)
 /* Claims about the default proxy table, checked by tests/safety/test_proxies.c: every point of

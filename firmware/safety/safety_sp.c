@@ -37,7 +37,7 @@ void safety_sp_cfg_default(safety_sp_cfg_t *cfg)
     cfg->C = FW_R(0.0);
     cfg->Z_d = FW_R(0.0);
     cfg->Z_r = FW_R(0.0);
-    cfg->r_stop = FW_R(0.25);
+    cfg->r_stop = SAFETY_R_STOP_DEFAULT_M;
 }
 
 static bool nonneg(fw_real x) { return fw_isfinite(x) && (x >= FW_R(0.0)); }

@@ -3,7 +3,8 @@
  * validation, and the metre -> micrometre conversions used at the supervisor's input.
  *
  * Defaults (DESIGN 8, Table 4.1 and our choices):
- *   r_stop 0.25 m, r_release 0.28 m, release dwell 0.05 s           (Table 4.1, §6.1.5)
+ *   r_stop 0.25 m (SAFETY_R_STOP_DEFAULT_M), r_release 0.28 m, release dwell 0.05 s
+ *                                                                   (Table 4.1, §6.1.5)
  *   r_caution 0.40 m: the caution band starts 0.15 m outside the stop band, i.e. about 0.1 s
  *     at the 1.6 m/s of a walking person before the stop radius;
  *   h_caution 0.03 m: the same width as the stop/release hysteresis, and well above one tick's
@@ -29,7 +30,7 @@ void safety_sup_params_default(safety_sup_params_t *p, fw_real dt)
         return;
     }
     p->dt = dt;
-    p->r_stop = FW_R(0.25);
+    p->r_stop = SAFETY_R_STOP_DEFAULT_M;
     p->r_release = FW_R(0.28);
     p->t_release = FW_R(0.05);
     p->r_caution = FW_R(0.40);

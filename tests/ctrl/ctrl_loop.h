@@ -11,8 +11,7 @@
 #include <string.h>
 
 /* Franka's ready pose, the start posture of the tests. */
-static const fw_real LOOP_Q0[7] = {FW_R(0.0), FW_R(-0.785398163), FW_R(0.0), FW_R(-2.35619449),
-                                   FW_R(0.0), FW_R(1.57079633), FW_R(0.785398163)};
+#define LOOP_Q0 PANDA_Q_READY
 
 typedef struct {
     fw_ctrl_cfg_t cfg;

@@ -11,6 +11,7 @@
 #include "drake_lcmt_panda_command.h"
 #include "drake_lcmt_panda_status.h"
 #include "hostsim_proc.h"
+#include "hrc_channels.h"
 #include "hrc_crc.h"
 #include "hrc_lcmt_human_skeleton.h"
 #include "hrc_lcmt_sim_truth.h"
@@ -106,7 +107,7 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
             cmd.num_joint_position = 7;
             cmd.joint_position = c->cmd[k];
             cmd.control_mode_expected = DRAKE_LCMT_PANDA_STATUS_CONTROL_MODE_POSITION;
-            drake_lcmt_panda_command_publish(c->lcm, "PANDA_COMMAND", &cmd);
+            drake_lcmt_panda_command_publish(c->lcm, HRC_CHANNEL_PANDA_COMMAND, &cmd);
             c->last_cmd_utime = m.utime;
         }
     }
@@ -157,9 +158,9 @@ static int serve(commander_t *c, const char *url, const char *const *args, const
 {
     c->lcm = lcm_create(url);
     assert_non_null(c->lcm);
-    lcm_subscribe(c->lcm, "PANDA_STATUS", on_status, c);
-    lcm_subscribe(c->lcm, "SIM_TRUTH", on_truth, c);
-    lcm_subscribe(c->lcm, "HUMAN_SKELETON", on_skeleton, c);
+    lcm_subscribe(c->lcm, HRC_CHANNEL_PANDA_STATUS, on_status, c);
+    lcm_subscribe(c->lcm, HRC_CHANNEL_SIM_TRUTH, on_truth, c);
+    lcm_subscribe(c->lcm, HRC_CHANNEL_HUMAN_SKELETON, on_skeleton, c);
     hostsim_proc_t p;
     hostsim_spawn(&p, args);
     const double t0 = hostsim_now();

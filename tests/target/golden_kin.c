@@ -1,8 +1,9 @@
 /*
  * golden_kin.c - golden vectors of the kinematics: FK (all link frames, flange, TCP with the
  * Franka hand), the 6x7 TCP Jacobian in the base and the tool frame, and the manipulability,
- * at GOLDEN_KIN_CASES joint vectors: q = 0, the ready pose, then seeded uniform draws inside
- * the joint limits (golden.h for the output format).
+ * at GOLDEN_KIN_CASES joint vectors: q = 0, the ready pose PANDA_Q_READY (rounded to float, as
+ * every input here), then seeded uniform draws inside the joint limits (golden.h for the output
+ * format).
  */
 #include "golden.h"
 
@@ -15,8 +16,6 @@
  * as float literals so that every build draws the same inputs. */
 static const float Q_LO[PANDA_NUM_JOINTS] = {-2.8f, -1.7f, -2.8f, -3.0f, -2.8f, 0.0f, -2.8f};
 static const float Q_HI[PANDA_NUM_JOINTS] = {2.8f, 1.7f, 2.8f, -0.1f, 2.8f, 3.7f, 2.8f};
-static const float Q_READY[PANDA_NUM_JOINTS] = {0.0f, -0.785398f, 0.0f, -2.356194f,
-                                                0.0f, 1.570796f, 0.785398f};
 
 static void print_tf(const char *key_R, const char *key_p, uint32_t c, uint32_t frame,
                      const fw_tf_t *T)
@@ -70,7 +69,7 @@ void golden_suite_kin(void)
         fw_real q[PANDA_NUM_JOINTS];
         for (uint32_t i = 0; i < PANDA_NUM_JOINTS; i++) {
             const float qi = (c == 0u) ? 0.0f
-                             : (c == 1u) ? Q_READY[i]
+                             : (c == 1u) ? (float)PANDA_Q_READY[i]
                                          : golden_uniform(&rng, Q_LO[i], Q_HI[i]);
             q[i] = (fw_real)qi;
         }

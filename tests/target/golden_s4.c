@@ -22,8 +22,6 @@ static fw_ctrl_out_t g_out;
 
 void golden_suite_s4(void)
 {
-    static const fw_real Q0[PANDA_NUM_JOINTS] = {FW_R(0.0), FW_R(-0.785398163), FW_R(0.0), FW_R(-2.35619449),
-                                                 FW_R(0.0), FW_R(1.57079633), FW_R(0.785398163)};
     sim_human_cfg_t person;
     sim_plant_cfg_t pcfg;
     sim_plant_t plant;
@@ -34,7 +32,7 @@ void golden_suite_s4(void)
     golden_int("s4.init_status", 0, 0, fw_ctrl_init(&g_ctrl, &g_cfg, (const char **)0));
     pcfg.dt = g_cfg.dt;
     pcfg.tau = FW_R(0.0);
-    sim_plant_init(&plant, Q0);
+    sim_plant_init(&plant, PANDA_Q_READY);
     for (uint32_t k = 0u; k < S4_TICKS; k++) {
         fw_ctrl_in_t in;
         safety_skeleton_t frame;

@@ -3,9 +3,7 @@
 import math
 
 import numpy as np
-
-MODES = ("INIT", "TRACK", "CAUTION", "HOLD", "RECOVERY", "FAULT")
-MODE_TRACK, MODE_CAUTION, MODE_HOLD, MODE_RECOVERY = 1, 2, 3, 4
+from panda_facts import MODE_CAUTION, MODE_HOLD, MODE_RECOVERY, MODE_TRACK, MODES  # noqa: F401 (re-exported)
 
 # Telemetry fields kept (scalars); vectors are handled by VECTORS.
 SCALARS = ("utime", "tick", "t", "period", "scenario", "mode", "task_enabled", "speed_scale", "posture_gain",

@@ -14,13 +14,15 @@ import math
 
 import numpy as np
 
+import panda_facts
+from panda_facts import SCENARIO_DEFAULTS
+
 from .load import MODE_CAUTION, MODE_HOLD, MODE_RECOVERY, MODE_TRACK, scenario_value
 
 SAT_BITS = (("uniform", 1), ("clip", 2), ("step", 4), ("position", 8), ("task_cap", 16), ("rate", 32),
             ("leak", 64))
-# Franka limits (DESIGN section 5), for the joint-range binding count.
-Q_MIN = np.array([-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973])
-Q_MAX = np.array([2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973])
+# Franka's joint limits (firmware/kin/panda_model.c), for the joint-range binding count.
+Q_MIN, Q_MAX = np.asarray(panda_facts.Q_MIN), np.asarray(panda_facts.Q_MAX)
 BIND_REL = 1e-6   # a limiter binds when |value| >= (1 - BIND_REL) * cap
 JOINT_BAND = 1e-3  # [rad] "at the joint limit" band
 
@@ -34,14 +36,19 @@ def _nanstat(f, x):
 def config(sc, run):
     law = sc.get("primary_task.type", "")
     lspb = bool(np.isfinite(run.tel["s"]).any())
+    # what the scenario file leaves out is the firmware's default for that scenario (S4's, the
+    # make run scenario, without a file): panda_facts is generated from fw_ctrl_cfg_default
+    d = SCENARIO_DEFAULTS.get(int(scenario_value(sc, "id", 4)), SCENARIO_DEFAULTS[4])
+    v_key = "lspb_v_max_mps" if lspb else "vf_v_max_mps"
     return {
         "law": law or ("lspb" if lspb else "vfield"),
-        "r_stop": scenario_value(sc, "r_stop_m", 0.25),
-        "r_release": scenario_value(sc, "r_release_m", 0.28),
-        "accept": scenario_value(sc, "accept_radius_m", scenario_value(sc, "vf_r_accept_m", 0.05)),
-        "joint_cap": scenario_value(sc, "joint_cap_radps", 1.0),
-        "step_cap": math.radians(scenario_value(sc, "step_cap_deg", 6.0)),
-        "v_cap": scenario_value(sc, "lspb_v_max_mps" if lspb else "vf_v_max_mps", 1.2),
+        "r_stop": scenario_value(sc, "r_stop_m", d["r_stop_m"]),
+        "r_release": scenario_value(sc, "r_release_m", d["r_release_m"]),
+        "accept": scenario_value(sc, "accept_radius_m",
+                                 scenario_value(sc, "vf_r_accept_m", d["accept_radius_m" if lspb else "vf_r_accept_m"])),
+        "joint_cap": scenario_value(sc, "joint_cap_radps", d["joint_cap_radps"]),
+        "step_cap": math.radians(scenario_value(sc, "step_cap_deg", d["step_cap_deg"])),
+        "v_cap": scenario_value(sc, v_key, d[v_key]),
         "goal": scenario_value(sc, "goal_W_m", None, 3),
     }
 

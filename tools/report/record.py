@@ -14,7 +14,9 @@ import subprocess
 import sys
 import time
 
-Q0 = "0,-0.785398163,0,-2.35619449,0,1.57079633,0.785398163"
+from panda_facts import Q_READY
+
+Q0 = ",".join(repr(q) for q in Q_READY)  # hostsim's --q0: Franka's ready pose
 
 
 def binaries(root="."):

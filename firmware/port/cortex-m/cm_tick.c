@@ -16,12 +16,6 @@ static sim_plant_t cm_plant;       /* stands in for the robot: q_{k+1} = q_k + d
 static sim_human_cfg_t cm_person;  /* stands in for the tracker */
 static uint32_t cm_person_seq;
 
-/* Franka "ready" pose [rad] (libfranka examples' q_start), inside every joint's limits. */
-static const fw_real CM_Q_READY[PANDA_NUM_JOINTS] = {
-    FW_R(0.0), FW_R(-0.785398163), FW_R(0.0), FW_R(-2.35619449),
-    FW_R(0.0), FW_R(1.57079633),   FW_R(0.785398163),
-};
-
 fw_status_t cm_tick_init(void)
 {
     fw_status_t st = fw_ctrl_cfg_default(&cm_cfg, 4u, FW_R(0.001));
@@ -30,7 +24,7 @@ fw_status_t cm_tick_init(void)
     cm_person_seq = UINT32_MAX;
     cm_plant_cfg.dt = cm_cfg.dt;
     cm_plant_cfg.tau = FW_R(0.0);
-    sim_plant_init(&cm_plant, CM_Q_READY);
+    sim_plant_init(&cm_plant, PANDA_Q_READY); /* Franka's ready pose */
     if (st == FW_OK) {
         st = fw_ctrl_init(&cm_ctrl, &cm_cfg, (const char **)0);
     }

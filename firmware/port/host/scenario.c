@@ -131,14 +131,12 @@ static const cfg_key_t KEYS[] = {
 
 static void defaults(fw_scenario_t *s, uint32_t id, fw_real dt)
 {
-    static const fw_real READY[FW_CTRL_NJ] = {FW_R(0.0), FW_R(-0.785398163), FW_R(0.0), FW_R(-2.35619449),
-                                              FW_R(0.0), FW_R(1.57079633), FW_R(0.785398163)};
     memset(s, 0, sizeof *s);
     (void)fw_ctrl_cfg_default(&s->ctrl, id, dt);
     snprintf(s->name, sizeof s->name, "S%u", (unsigned)id);
     s->duration_s = FW_R(30.0);
     s->seed = 1u;
-    memcpy(s->q0, READY, sizeof READY);
+    memcpy(s->q0, PANDA_Q_READY, sizeof s->q0);
     s->human = s->ctrl.safety.human.tracking_enabled ? SCENARIO_HUMAN_SYNTHETIC : SCENARIO_HUMAN_NONE;
     snprintf(s->trace, sizeof s->trace, "none");
     sim_human_cfg_default(&s->synthetic);

@@ -13,8 +13,9 @@ BUILD = os.path.join(ROOT, os.environ.get("FW_BUILD", "build")) if not os.path.i
 sys.path.insert(0, os.path.join(BUILD, "lcmtypes", "python"))
 
 import lcm  # noqa: E402
+from panda_facts import Q_READY  # noqa: E402  (tools/, on sys.path via conftest)
 
-Q0 = "0,-0.785398163,0,-2.35619449,0,1.57079633,0.785398163"
+Q0 = ",".join(repr(q) for q in Q_READY)  # hostsim's --q0: Franka's ready pose
 
 
 def url():

@@ -17,10 +17,11 @@ from hil import BUILD, ROOT, url
 import lcm  # noqa: E402
 from drake import lcmt_panda_command, lcmt_panda_status  # noqa: E402
 from hrc import lcmt_fw_telemetry, lcmt_human_skeleton  # noqa: E402
+from hrc_channels import FW_TELEMETRY, HUMAN_SKELETON, PANDA_COMMAND, PANDA_STATUS  # noqa: E402
+from panda_facts import CAUSE_STALE, MODE_FAULT, Q_READY  # noqa: E402
 
-Q0 = [0.0, -0.785398163, 0.0, -2.35619449, 0.0, 1.57079633, 0.785398163]
-FAULT = 5
-CAUSE_STALE = 10  # safety_cause_t SAFETY_CAUSE_STALE
+Q0 = list(Q_READY)
+FAULT = MODE_FAULT
 
 
 def skeleton(seq, t_us, source=1, valid=True):
@@ -66,8 +67,8 @@ class Rig:
         self.lc = lcm.LCM(self.u)
         self.tel = []
         self.cmd = []
-        self.lc.subscribe("FW_TELEMETRY", lambda c, d: self.tel.append(lcmt_fw_telemetry.decode(d)))
-        self.lc.subscribe("PANDA_COMMAND", lambda c, d: self.cmd.append(lcmt_panda_command.decode(d)))
+        self.lc.subscribe(FW_TELEMETRY, lambda c, d: self.tel.append(lcmt_fw_telemetry.decode(d)))
+        self.lc.subscribe(PANDA_COMMAND, lambda c, d: self.cmd.append(lcmt_panda_command.decode(d)))
         self.err = open(os.path.join(str(tmp), "fw_host.err"), "w+")
         self.p = subprocess.Popen([os.path.join(BUILD, "bin", "fw_host"), "--scenario", "data/scenarios/s4.ini",
                                    "--lcm-url", self.u, "--status-timeout", "0.05"], cwd=ROOT, stderr=self.err)
@@ -76,9 +77,9 @@ class Rig:
 
     def tick(self, k, skel=None):
         if skel is not None:
-            self.lc.publish("HUMAN_SKELETON", skel)
+            self.lc.publish(HUMAN_SKELETON, skel)
         n = len(self.cmd)
-        self.lc.publish("PANDA_STATUS", status(k, self.q))
+        self.lc.publish(PANDA_STATUS, status(k, self.q))
         deadline = time.time() + 2.0
         while len(self.cmd) == n and time.time() < deadline:
             self.lc.handle_timeout(50)

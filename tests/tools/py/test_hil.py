@@ -9,8 +9,8 @@ import pytest
 from hil import read_log, run_lockstep
 
 from hrc import lcmt_fw_telemetry, lcmt_sim_truth  # noqa: E402  (generated, on sys.path via hil)
-
-MODES = ["INIT", "TRACK", "CAUTION", "HOLD", "RECOVERY", "FAULT"]
+from hrc_channels import FW_TELEMETRY, SIM_TRUTH  # noqa: E402
+from panda_facts import MODES  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -21,7 +21,7 @@ def two_runs(tmp_path_factory):
 
 def test_s4_goes_track_hold_recovery_track_and_reaches_the_target(two_runs):
     log, _ = two_runs
-    tel = [lcmt_fw_telemetry.decode(b) for b in log["FW_TELEMETRY"]]
+    tel = [lcmt_fw_telemetry.decode(b) for b in log[FW_TELEMETRY]]
     assert len(tel) >= 11000
     seq = [MODES[tel[0].mode]]
     for m in tel[1:]:
@@ -51,12 +51,12 @@ def test_two_lockstep_runs_give_identical_logs(two_runs):
 def test_the_firmware_distance_is_never_above_the_true_clearance_plus_1mm(two_runs):
     log, _ = two_runs
     truth = {}
-    for raw in log["SIM_TRUTH"]:
+    for raw in log[SIM_TRUTH]:
         t = lcmt_sim_truth.decode(raw)
         truth[t.utime] = t.min_distance
     checked = 0
     worst = -1e9
-    for raw in log["FW_TELEMETRY"]:
+    for raw in log[FW_TELEMETRY]:
         m = lcmt_fw_telemetry.decode(raw)
         # the same instant for both: the skeleton the firmware used was captured on this step
         if math.isnan(m.d_raw) or not (m.skeleton_age <= 1e-9) or m.utime not in truth:
