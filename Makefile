@@ -46,8 +46,10 @@ FW_SRCS    := $(sort $(foreach d,$(FW_DIRS),$(wildcard $(d)/*.c)))
 FW_INC     := $(addprefix -Ifirmware/,$(ALL_FW_MODULES))
 
 # The strict warning set is the firmware's lint floor: it applies to every build of the cores.
+# -Wswitch-enum: a switch over an enum names every value (a new supervisor mode, SAFETY_MODE_LIST,
+# does not build until the transition function has its case).
 FW_WARN := -Wall -Wextra -Werror -Wconversion -Wsign-conversion -Wshadow -Wdouble-promotion \
-           -pedantic -Wstrict-prototypes -Wmissing-prototypes -Wvla -Wcast-qual -Wundef
+           -pedantic -Wstrict-prototypes -Wmissing-prototypes -Wvla -Wcast-qual -Wundef -Wswitch-enum
 # No FMA contraction: the same source gives the same bits on every build of one arithmetic.
 FW_CFLAGS := -std=c11 -O2 -g $(FW_WARN) -ffp-contract=off -fno-math-errno -fno-common $(FW_INC)
 

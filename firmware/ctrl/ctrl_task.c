@@ -78,13 +78,14 @@ static fw_status_t lspb_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_t
                               fw_ctrl_telemetry_t *tel)
 {
     traj_lspb_out_t out;
+    fw_status_t st_lim = FW_OK; /* a refused speed bound on resume is reported (MON_TASK_ERR) */
     if ((gate->from == SAFETY_MODE_HOLD) && (gate->mode == SAFETY_MODE_RECOVERY)) {
         /* Resume (§3.4.2): the rest of the move is re-planned from (s, 0) on this tick, with
          * its speed bounded by what the separation allows (ctrl_ssm.c), so the resumed motion
          * does not raise S_p above the distance and stop again. */
         traj_lspb_cfg_t lim = cfg->lspb;
         lim.v_max = fw_clamp(v_allow, FW_R(0.01), cfg->lspb.v_max);
-        (void)traj_lspb_set_limits(&c->lspb, &lim);
+        st_lim = traj_lspb_set_limits(&c->lspb, &lim);
     }
     /* Pause semantics (§3.4.2, §4.4.6): the phase s decelerates and then holds while the gate
      * is closed; the LSPB's own jerk-limited re-plan is the resume, so speed_scale is not
@@ -119,7 +120,7 @@ static fw_status_t lspb_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_t
     tel->traj_phase = (uint8_t)out.phase;
     tel->d_goal = d_goal;
     tel->p_W_des = fw_tf_apply(&cfg->T_W_B, out.T_B_des.p);
-    return FW_OK;
+    return st_lim;
 }
 
 static fw_status_t lock_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T, fw_real raw[6],

@@ -99,6 +99,34 @@ static void test_a_failing_time_law_raises_task_err_and_stops(void **state)
     assert_true(joint_speed(t) == 0.0);
 }
 
+static void test_a_refused_speed_bound_on_resume_raises_task_err_and_asks_for_no_twist(void **state)
+{
+    (void)state;
+    static loop_t L;
+    fw_fault_clear();
+    loop_setup(&L, 4u, FW_R(0.001)); /* S4: the person stops the LSPB, then releases it */
+    loop_init(&L);
+    bool held = false;
+    int resumes = 0;
+    for (int k = 0; k < 12000 && resumes == 0; k++) {
+        const fw_ctrl_telemetry_t *t = loop_tick(&L);
+        if (!held && (t->mode == SAFETY_MODE_HOLD) && (t->mode_prev != SAFETY_MODE_INIT)) {
+            held = true;
+            L.cfg.lspb.j_max = (fw_real)NAN; /* the resume's re-plan bound is refused */
+        }
+        const bool resume = (t->mode_prev == SAFETY_MODE_HOLD) && (t->mode == SAFETY_MODE_RECOVERY);
+        if (resume) {
+            resumes++;
+            assert_true(t->monitors & FW_CTRL_MON_TASK_ERR);
+            assert_true(fw_all_finite(t->xdot, 6));
+        } else if (!held) {
+            assert_false(t->monitors & FW_CTRL_MON_TASK_ERR);
+        }
+    }
+    assert_true(held);
+    assert_int_equal(resumes, 1);
+}
+
 static void test_the_monitor_list_is_distinct_bits_named_like_the_wire(void **state)
 {
     (void)state;
@@ -128,6 +156,7 @@ int main(void)
         cmocka_unit_test(test_a_safety_chain_that_refuses_to_run_raises_safety_err_and_stops),
         cmocka_unit_test(test_a_failing_task_twist_stage_raises_task_err_and_the_twist_decays_to_zero),
         cmocka_unit_test(test_a_failing_time_law_raises_task_err_and_stops),
+        cmocka_unit_test(test_a_refused_speed_bound_on_resume_raises_task_err_and_asks_for_no_twist),
         cmocka_unit_test(test_the_monitor_list_is_distinct_bits_named_like_the_wire),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
