@@ -33,6 +33,8 @@ case "$MODE" in lockstep|free-run) ;; *) echo "run: MODE is lockstep or free-run
 # path resolves as the firmware resolves it: next to the scenario file, then in its parents.
 eval "$("$VENV_PY" - "$SC_FILE" <<'PY'
 import configparser, os, shlex, sys
+sys.path.insert(0, 'tools')
+from panda_facts import Q_READY  # Franka's ready pose, generated from firmware/kin
 c = configparser.ConfigParser(inline_comment_prefixes=('#',))
 c.read(sys.argv[1])
 g = lambda s, k, d: c.get(s, k, fallback=d).strip()
@@ -49,7 +51,7 @@ if trace and not os.path.isabs(trace):
         if d == os.path.dirname(d):
             sys.exit(f"run: human.trace {trace}: no such file next to the scenario or in a parent directory")
         d = os.path.dirname(d)
-vals = dict(Q0=g('scene', 'q0_rad', '0,-0.785398163,0,-2.35619449,0,1.57079633,0.785398163').replace(' ', ''),
+vals = dict(Q0=g('scene', 'q0_rad', ','.join(repr(q) for q in Q_READY)).replace(' ', ''),
             TRACE=trace, PHASE=g('human', 'phase_s', '0'), DURATION=g('scenario', 'duration_s', '30'),
             PERIOD=g('timing', 'period_s', '0.001'), SEED=g('scenario', 'seed', '1'))
 for k, v in vals.items():

@@ -19,9 +19,11 @@ import subprocess
 import sys
 import time
 
+from panda_facts import Q_READY
+
 from . import completeness
 
-Q0 = "0,-0.785398163,0,-2.35619449,0,1.57079633,0.785398163"
+Q0 = ",".join(repr(q) for q in Q_READY)  # hostsim's --q0: Franka's ready pose
 
 
 def binaries(root="."):

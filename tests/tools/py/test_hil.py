@@ -10,8 +10,8 @@ import pytest
 from hil import read_log, run_lockstep
 
 from hrc import lcmt_fw_telemetry, lcmt_sim_truth  # noqa: E402  (generated, on sys.path via hil)
-
-MODES = ["INIT", "TRACK", "CAUTION", "HOLD", "RECOVERY", "FAULT"]
+from hrc_channels import FW_TELEMETRY, SIM_TRUTH  # noqa: E402
+from panda_facts import MODES  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +26,7 @@ def two_runs(tmp_path_factory):
 
 def test_s4_goes_track_hold_recovery_track_and_reaches_the_target(two_runs):
     log = two_runs[0]
-    tel = [lcmt_fw_telemetry.decode(b) for b in log["FW_TELEMETRY"]]
+    tel = [lcmt_fw_telemetry.decode(b) for b in log[FW_TELEMETRY]]
     assert len(tel) >= 11000
     seq = [MODES[tel[0].mode]]
     for m in tel[1:]:
@@ -57,12 +57,12 @@ def test_two_lockstep_runs_give_identical_flight_records(two_runs):
 def test_the_firmware_distance_is_never_above_the_true_clearance_plus_1mm(two_runs):
     log, bus = two_runs[0], two_runs[2]
     truth = {}
-    for raw in bus["SIM_TRUTH"]:
+    for raw in bus[SIM_TRUTH]:
         t = lcmt_sim_truth.decode(raw)
         truth[t.utime] = t.min_distance
     checked = 0
     worst = -1e9
-    for raw in log["FW_TELEMETRY"]:
+    for raw in log[FW_TELEMETRY]:
         m = lcmt_fw_telemetry.decode(raw)
         # the same instant for both: the skeleton the firmware used was captured on this step
         if math.isnan(m.d_raw) or not (m.skeleton_age <= 1e-9) or m.utime not in truth:
