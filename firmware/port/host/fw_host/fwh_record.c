@@ -34,12 +34,15 @@ static void sleep_ms(int ms)
     nanosleep(&ts, NULL);
 }
 
-/* Writer thread: one event into the file. */
+/* Writer thread: one event into the file. Event timestamps never step back in file order: a
+ * status the writer adds while it catches up carries the time of the last event written, not
+ * its own later time (the events after it were pushed before it was written). */
 static void write_event(fwh_record_t *r, const char *channel, int64_t timestamp, const void *data, int32_t len)
 {
     lcm_eventlog_event_t e;
     memset(&e, 0, sizeof e);
-    e.timestamp = timestamp;
+    e.timestamp = (timestamp > r->last_ts) ? timestamp : r->last_ts;
+    r->last_ts = e.timestamp;
     e.channellen = (int32_t)strlen(channel);
     e.datalen = len;
     e.channel = (char *)(uintptr_t)channel;
@@ -77,7 +80,7 @@ static void write_status(fwh_record_t *r, int8_t why, const rec_ring_rec_t *gap)
     uint8_t buf[256];
     const int n = hrc_lcmt_record_status_encode(buf, 0, (int)sizeof buf, &m);
     if (n > 0) {
-        write_event(r, HRC_CHANNEL_RECORD_STATUS, m.utime, buf, n);
+        write_event(r, HRC_CHANNEL_RECORD_STATUS, r->last_ts, buf, n);
     } else {
         r->write_error = true;
     }

@@ -53,6 +53,7 @@ typedef struct {
     atomic_bool stop;          /* the tick thread is done: drain and finish */
     int stall_ms;              /* test hook: the writer waits this long before draining [ms] */
     int64_t written, written_bytes;
+    int64_t last_ts;           /* [us] timestamp of the last event written (file order) */
     bool write_error;
     uint8_t *scratch;          /* writer's payload buffer (REC_RING_MAX_PAYLOAD) */
 } fwh_record_t;
