@@ -5,7 +5,8 @@
  *     (and the wire's int8_t mode holds them all);
  *   - every monitor of FW_CTRL_MON_LIST has a wire bit MON_<name> (fwh_core.c mon_flags maps by
  *     name), each a single bit of the int32_t monitor_flags, no two the same;
- *   - the wire's cause (int32_t, the firmware's safety_cause_t) holds every cause, and its
+ *   - every cause of SAFETY_CAUSE_LIST has its CAUSE_<name> with the enum's value (so the
+ *     tools name causes from the generated types), the int32_t cause holds them all, and the
  *     int8_t witness indices hold every link and human capsule;
  *   - the joint count is the firmware's. */
 #include <stdint.h>
@@ -35,6 +36,11 @@ _Static_assert((0 FW_CTRL_MON_LIST(WIRE_MON_SUM_)) == (0 FW_CTRL_MON_LIST(WIRE_M
 #undef WIRE_MON_SUM_
 #undef WIRE_MON_OR_
 
+#define WIRE_CAUSE_(name, text, fault)                                                         \
+    _Static_assert(HRC_LCMT_FW_TELEMETRY_CAUSE_##name == (int)SAFETY_CAUSE_##name,             \
+                   "hrc.lcmt_fw_telemetry CAUSE_" #name " differs from SAFETY_CAUSE_" #name);
+SAFETY_CAUSE_LIST(WIRE_CAUSE_)
+#undef WIRE_CAUSE_
 _Static_assert((int64_t)SAFETY_CAUSE_COUNT - 1 <= INT32_MAX, "the wire's int32_t cause cannot hold every cause");
 _Static_assert(PANDA_NUM_LINKS - 1u <= (unsigned)INT8_MAX, "witness_robot_link (int8_t) cannot hold every link");
 _Static_assert(SAFETY_NUM_HUMAN_CAPSULES - 1u <= (unsigned)INT8_MAX,
