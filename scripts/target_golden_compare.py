@@ -69,7 +69,7 @@ BOUNDS = {
     "s4.d_cond": ("abs", 2e-3, "as q_cmd, through the proxies [m]"),
     # k = v_allow(d)/v_nom: dk/dd <= 1/(v_nom (v_h/a + T_r)) ~ 2.3 1/m at S4's v_nom ~0.3 m/s,
     # times the d_cond bound 2e-3 m -> 5e-3. Measured worst 3.2e-4.
-    "s4.k_ssm": ("abs", 5e-3, "SSM time scale through d_cond (ctrl_ssm.c) [-]"),
+    "s4.ssm_k": ("abs", 5e-3, "SSM time scale through d_cond (ctrl_ssm.c) [-]"),
 }
 
 QEMU_TIMEOUT_S = 60

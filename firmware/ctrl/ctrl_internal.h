@@ -17,13 +17,17 @@ typedef struct {
     uint8_t bind;    /* fw_ctrl_ssm_bind_t */
 } ctrl_ssm_out_t;
 
-/* Reference sample and task twist (stages 5-6): xdot [m/s, rad/s, B] after the overrun scale
- * eta, the caps and the rate limiter, with the SSM bound ssm. Fills the task fields of tel. */
-fw_status_t ctrl_task_twist_ssm(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                                const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real eta,
-                                fw_real xdot[6], fw_ctrl_telemetry_t *tel);
-/* The same with the bound v_allow [m/s] alone and k = 1 (the stop-and-go tick of before issue
- * 19; bench/bench_passes.c replays the stages through it). */
+/* Stage 5, the reference sample: the time law of cfg->task at the TCP pose T_B_tcp under the
+ * supervisor's gate and the SSM bound ssm, as a raw twist [m/s, rad/s, B] (zero when it
+ * fails). Fills the task fields of tel (s, sdot, phase, d_goal, p_W_des). */
+fw_status_t ctrl_task_reference(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
+                                const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real raw[6],
+                                fw_ctrl_telemetry_t *tel);
+/* Stage 6, the task twist: xdot = rate_limit(caps(eta raw)) [m/s, rad/s, B], also into tel. */
+fw_status_t ctrl_task_shape(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_real raw[6], fw_real eta,
+                            fw_real xdot[6], fw_ctrl_telemetry_t *tel);
+/* Stages 5 and 6 in one call with the bound v_allow [m/s] alone and k = 1, the stop-and-go
+ * tick of before issue 19 (the tick calls them one by one; bench/ times them together). */
 fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
                             const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
                             fw_ctrl_telemetry_t *tel);

@@ -320,7 +320,7 @@ ctrl_ssm_out_t ctrl_ssm_bound(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const safe
                                             : (uint8_t)FW_CTRL_SSM_BIND_NO_MOTION);
     }
     tel->v_allow = fw_min(o.v_allow, FW_R(1e3));
-    tel->k_ssm = o.k;
+    tel->ssm_k = o.k;
     tel->ssm_bind = o.bind;
     tel->v_ssm_nom = c->ssm.v_nom;
     tel->r_caution_eff = FW_R(1e-6) * (fw_real)so->sup.r_caution_eff_um;

@@ -1,6 +1,6 @@
-/* ctrl_task.c - the reference sample and the task twist of each primary task (stages 5-6 of
- * the tick): vector field (§6.1.1), LSPB with its position loop (§3.4.2, Table 6.6), pose lock
- * (§3.3.6); then the overrun gain, the norm caps and the rate limiter (§3.4.3). */
+/* ctrl_task.c - the reference sample of each primary task (stage 5 of the tick): vector field
+ * (§6.1.1), LSPB with its position loop (§3.4.2, Table 6.6), pose lock (§3.3.6); and the task
+ * twist (stage 6): the overrun gain, the norm caps and the rate limiter (§3.4.3). */
 #include "ctrl_internal.h"
 #include "fw_so3.h"
 
@@ -88,13 +88,14 @@ static fw_status_t lspb_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_t
 {
     traj_lspb_out_t out;
     const bool continuous = (cfg->safety.sup.ssm == SAFETY_SSM_CONTINUOUS);
+    fw_status_t st_lim = FW_OK; /* a refused speed bound on resume is reported (MON_TASK_ERR) */
     if (!continuous && (gate->from == SAFETY_MODE_HOLD) && (gate->mode == SAFETY_MODE_RECOVERY)) {
         /* STOP_ONLY resume (§3.4.2): the rest of the move is re-planned from (s, 0) on this
          * tick, with its speed bounded by what the separation allows (ctrl_ssm.c), so the
          * resumed motion does not raise S_p above the distance and stop again. */
         traj_lspb_cfg_t lim = cfg->lspb;
         lim.v_max = fw_clamp(ssm->v_allow, FW_R(0.01), cfg->lspb.v_max);
-        (void)traj_lspb_set_limits(&c->lspb, &lim);
+        st_lim = traj_lspb_set_limits(&c->lspb, &lim);
     }
     /* Pause semantics (§3.4.2, §4.4.6): the phase s decelerates and then holds while the gate
      * is closed; the LSPB's own jerk-limited re-plan is the resume, so speed_scale is not
@@ -131,7 +132,7 @@ static fw_status_t lspb_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_t
     tel->traj_phase = (uint8_t)out.phase;
     tel->d_goal = d_goal;
     tel->p_W_des = fw_tf_apply(&cfg->T_W_B, out.T_B_des.p);
-    return FW_OK;
+    return st_lim;
 }
 
 static fw_status_t lock_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T, fw_real raw[6],
@@ -144,22 +145,13 @@ static fw_status_t lock_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_t
     return st;
 }
 
-fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
-                            fw_ctrl_telemetry_t *tel)
+fw_status_t ctrl_task_reference(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
+                                const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real raw[6],
+                                fw_ctrl_telemetry_t *tel)
 {
-    ctrl_ssm_out_t ssm;
-    ssm.v_allow = v_allow;
-    ssm.k = FW_R(1.0);
-    ssm.bind = FW_CTRL_SSM_BIND_NONE;
-    return ctrl_task_twist_ssm(c, cfg, T_B_tcp, gate, &ssm, eta, xdot, tel);
-}
-
-fw_status_t ctrl_task_twist_ssm(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                                const safety_sup_out_t *gate, const ctrl_ssm_out_t *ssm, fw_real eta,
-                                fw_real xdot[6], fw_ctrl_telemetry_t *tel)
-{
-    fw_real raw[6] = {FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0), FW_R(0.0)};
+    for (uint32_t i = 0u; i < 6u; i++) {
+        raw[i] = FW_R(0.0);
+    }
     fw_status_t st;
     switch (cfg->task) {
     case FW_CTRL_TASK_VFIELD: st = vfield_twist(c, cfg, T_B_tcp, gate, ssm, raw, tel); break;
@@ -167,18 +159,41 @@ fw_status_t ctrl_task_twist_ssm(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw
     case FW_CTRL_TASK_FIXED_TCP: st = lock_twist(c, cfg, T_B_tcp, raw, tel); break;
     default: st = FW_ERR_ARG; break;
     }
+    if (st != FW_OK) {
+        for (uint32_t i = 0u; i < 6u; i++) {
+            raw[i] = FW_R(0.0); /* a failed time law asks for no motion */
+        }
+    }
+    return st;
+}
+
+fw_status_t ctrl_task_shape(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_real raw[6], fw_real eta,
+                            fw_real xdot[6], fw_ctrl_telemetry_t *tel)
+{
+    fw_real scaled[6];
     for (uint32_t i = 0u; i < 6u; i++) {
-        raw[i] = (st == FW_OK) ? eta * raw[i] : FW_R(0.0);
+        scaled[i] = eta * raw[i];
     }
     fw_real capped[6];
-    const fw_status_t st_cap = traj_twist_caps(&cfg->caps, raw, capped, NULL);
+    const fw_status_t st_cap = traj_twist_caps(&cfg->caps, scaled, capped, NULL);
     bool limited = false;
     const fw_status_t st_rate = traj_rate_step(&c->rate, capped, xdot, &limited);
     for (uint32_t i = 0u; i < 6u; i++) {
         tel->xdot[i] = xdot[i];
     }
-    if (st != FW_OK) {
-        return st;
-    }
     return (st_cap != FW_OK) ? st_cap : st_rate;
+}
+
+fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
+                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
+                            fw_ctrl_telemetry_t *tel)
+{
+    ctrl_ssm_out_t ssm; /* the stop-and-go bound of before issue 19: v_allow alone, k = 1 */
+    ssm.v_allow = v_allow;
+    ssm.k = FW_R(1.0);
+    ssm.bind = FW_CTRL_SSM_BIND_NONE;
+    fw_real raw[6];
+    const fw_status_t st = ctrl_task_reference(c, cfg, T_B_tcp, gate, &ssm, raw, tel);
+    const fw_status_t st_shape = ctrl_task_shape(c, cfg, raw, eta, xdot, tel);
+    return (st != FW_OK) ? st : st_shape;
 }

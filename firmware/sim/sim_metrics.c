@@ -67,7 +67,7 @@ static void add_approach(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ct
 {
     const fw_real r_in = cfg->safety.sup.r_caution;
     const fw_real r_out = r_in + cfg->safety.sup.h_caution;
-    if (!m->in_approach && (t->d_cond < r_in)) {
+    if (!m->in_approach && (t->d_min < r_in)) {
         m->in_approach = true;
         if (m->n_approaches < SIM_MAX_APPROACHES) {
             sim_approach_t *a = &m->approaches[m->n_approaches];
@@ -79,7 +79,7 @@ static void add_approach(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ct
             a->d_true_min = SAFETY_D_FAR;
         }
         m->n_approaches++;
-    } else if (m->in_approach && (t->d_cond > r_out)) {
+    } else if (m->in_approach && (t->d_min > r_out)) {
         sim_approach_t *a = open_approach(m);
         if (a != (sim_approach_t *)0) {
             a->t_end = t->t;
@@ -94,9 +94,9 @@ static void add_approach(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ct
         a->ticks_hold += (t->mode == (uint8_t)SAFETY_MODE_HOLD) ? 1u : 0u;
         a->ticks_stop_band += ((t->sup_flags & SAFETY_FLAG_STOP_BAND) != 0u) ? 1u : 0u;
         a->ticks_hold_below_release +=
-            ((t->mode == (uint8_t)SAFETY_MODE_HOLD) && (t->d_cond < t->r_release_eff)) ? 1u : 0u;
+            ((t->mode == (uint8_t)SAFETY_MODE_HOLD) && (t->d_min < t->r_release_eff)) ? 1u : 0u;
         a->ticks_reduced += reduced ? 1u : 0u;
-        a->d_cond_min = fw_min(a->d_cond_min, t->d_cond);
+        a->d_cond_min = fw_min(a->d_cond_min, t->d_min);
     }
 }
 
@@ -114,13 +114,13 @@ void sim_metrics_add_truth(sim_metrics_t *m, fw_real d_true)
 
 static void add_transition(sim_metrics_t *m, const fw_ctrl_telemetry_t *t)
 {
-    if (t->mode == t->mode_from) {
+    if (t->mode == t->mode_prev) {
         return;
     }
     if (m->n_transitions < SIM_MAX_TRANSITIONS) {
         sim_transition_t *x = &m->transitions[m->n_transitions];
         x->tick = t->tick;
-        x->from = t->mode_from;
+        x->from = t->mode_prev;
         x->to = t->mode;
         x->cause = t->cause;
     }
@@ -128,7 +128,7 @@ static void add_transition(sim_metrics_t *m, const fw_ctrl_telemetry_t *t)
     if (t->mode == (uint8_t)SAFETY_MODE_HOLD) {
         m->n_holds++;
         /* the start-up HOLD (INIT -> HOLD) is not a stop */
-        if ((t->mode_from != (uint8_t)SAFETY_MODE_INIT) && (m->t_first_stop < FW_R(0.0))) {
+        if ((t->mode_prev != (uint8_t)SAFETY_MODE_INIT) && (m->t_first_stop < FW_R(0.0))) {
             m->t_first_stop = t->t;
         }
     }
@@ -153,9 +153,9 @@ void sim_metrics_add(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ctrl_t
     m->ticks++;
     add_transition(m, t);
     /* a stop: an entry into HOLD other than the start-up hold */
-    const bool stop = (t->mode != t->mode_from) && (t->mode == (uint8_t)SAFETY_MODE_HOLD) &&
-                      (t->mode_from != (uint8_t)SAFETY_MODE_INIT);
-    const bool reduced = t->task_enabled && ((t->k_ssm < FW_R(1.0)) || (t->speed_scale < FW_R(1.0)));
+    const bool stop = (t->mode != t->mode_prev) && (t->mode == (uint8_t)SAFETY_MODE_HOLD) &&
+                      (t->mode_prev != (uint8_t)SAFETY_MODE_INIT);
+    const bool reduced = t->task_enabled && ((t->ssm_k < FW_R(1.0)) || (t->speed_scale < FW_R(1.0)));
     m->n_stops += stop ? 1u : 0u;
     m->ticks_reduced += reduced ? 1u : 0u;
     add_approach(m, cfg, t, stop, reduced);
@@ -163,8 +163,8 @@ void sim_metrics_add(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ctrl_t
         m->completed = true;
         m->t_complete = t->t;
     }
-    m->d_min = fw_min(m->d_min, t->d_min_raw);
-    m->d_cond_min = fw_min(m->d_cond_min, t->d_cond);
+    m->d_min = fw_min(m->d_min, t->d_raw);
+    m->d_cond_min = fw_min(m->d_cond_min, t->d_min);
     m->ticks_hold += (t->mode == (uint8_t)SAFETY_MODE_HOLD) ? 1u : 0u;
     m->ticks_stop_band += ((t->sup_flags & SAFETY_FLAG_STOP_BAND) != 0u) ? 1u : 0u;
     m->kappa_max = fw_max(m->kappa_max, t->kappa);

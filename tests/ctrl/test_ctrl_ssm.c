@@ -130,7 +130,7 @@ static void test_k_is_the_tightest_bound_over_the_persons_volumes(void **state)
     assert_true(v_torso / 0.60 < 1.0 && v_fore / 0.05 > 1.0); /* the farther volume binds here */
     assert_close(o.k, k_expect, 1e-6);
     assert_int_equal(o.bind, FW_CTRL_SSM_BIND_HUMAN);
-    assert_close(tel.k_ssm, o.k, 0.0);
+    assert_close(tel.ssm_k, o.k, 0.0);
     assert_close(tel.v_allow, v_fore, 1e-9); /* v_allow reports the bound at d_cond */
     /* stop_only: k = 1 always, v_allow from S_p alone */
     cfg.safety.sup.ssm = SAFETY_SSM_STOP_ONLY;
@@ -180,7 +180,7 @@ static void run_s(uint32_t sc, fw_real dt, safety_ssm_t ssm, ssm_run_t *r)
         sim_metrics_add(&r->m, &L.cfg, t);
         sim_metrics_add_truth(&r->m, d_true);
         r->d_true_min = fmin(r->d_true_min, (double)d_true);
-        const double kk = (double)t->k_ssm;
+        const double kk = (double)t->ssm_k;
         if (t->mode == SAFETY_MODE_TRACK && kk < 1.0) {
             r->track_limited++;
         }
@@ -191,13 +191,13 @@ static void run_s(uint32_t sc, fw_real dt, safety_ssm_t ssm, ssm_run_t *r)
             t->mode != SAFETY_MODE_HOLD) {
             r->late_caution++;
         }
-        if (t->mode == SAFETY_MODE_HOLD && t->mode_from != SAFETY_MODE_HOLD && t->mode_from != SAFETY_MODE_INIT &&
-            t->d_cond > L.cfg.safety.sup.r_stop) {
+        if (t->mode == SAFETY_MODE_HOLD && t->mode_prev != SAFETY_MODE_HOLD && t->mode_prev != SAFETY_MODE_INIT &&
+            t->d_min > L.cfg.safety.sup.r_stop) {
             r->speed_stops++;
-            print_message("S%u: stop at tick %u with d_cond %.4f > r_stop (r_stop_eff %.4f)\n", sc, k, (double)t->d_cond,
+            print_message("S%u: stop at tick %u with d_cond %.4f > r_stop (r_stop_eff %.4f)\n", sc, k, (double)t->d_min,
                           (double)t->r_stop_eff);
         }
-        if (t->d_cond <= t->r_stop_eff && t->task_enabled) {
+        if (t->d_min <= t->r_stop_eff && t->task_enabled) {
             r->stop_band_moving++;
         }
         for (int i = 0; i < 7; i++) {

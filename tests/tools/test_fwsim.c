@@ -133,7 +133,7 @@ static void test_continuous_ssm_meets_the_s4_acceptance_against_stop_only(void *
     assert_true(dc >= ds - 0.01);
     assert_true(num(c, "n_stops") < num(so, "n_stops"));
     /* the CSV carries k, v_allow and the binding term; some tick is slowed */
-    assert_int_equal(system("head -1 /tmp/fwsim_c4.csv | grep -q ',k_ssm,v_allow_mps,ssm_bind,v_ssm_nom_mps,r_caution_eff_m,d_true_m,'"), 0);
+    assert_int_equal(system("head -1 /tmp/fwsim_c4.csv | grep -q ',ssm_k,v_allow_mps,ssm_bind,v_ssm_nom_mps,r_caution_eff_m,d_true_m,'"), 0);
     assert_int_equal(system("grep -q ',human,' /tmp/fwsim_c4.csv"), 0);
     cJSON_Delete(c);
     cJSON_Delete(so);

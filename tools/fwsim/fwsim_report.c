@@ -12,7 +12,7 @@ void fwsim_csv_header(FILE *f, sha256_t *hash)
     char line[1024];
     int n = snprintf(line, sizeof line,
                      "tick,t,mode,cause,task_enabled,speed_scale,d_min_m,d_cond_m,r_stop_eff_m,S_p_m,"
-                     "s,sdot,d_goal_m,tcp_x,tcp_y,tcp_z,k_ssm,v_allow_mps,ssm_bind,v_ssm_nom_mps,"
+                     "s,sdot,d_goal_m,tcp_x,tcp_y,tcp_z,ssm_k,v_allow_mps,ssm_bind,v_ssm_nom_mps,"
                      "r_caution_eff_m,d_true_m");
     for (int i = 1; i <= 7; i++) {
         n += snprintf(line + n, sizeof line - (size_t)n, ",q%d", i);
@@ -42,10 +42,10 @@ void fwsim_csv_row(FILE *f, sha256_t *hash, const fw_ctrl_telemetry_t *t, double
     int n = snprintf(line, sizeof line, "%u,%.17g,%s,%s,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
                      t->tick, (double)t->t, safety_mode_name((safety_mode_t)t->mode),
                      safety_cause_name((safety_cause_t)t->cause), t->task_enabled ? 1 : 0, (double)t->speed_scale,
-                     (double)t->d_min_raw, (double)t->d_cond, (double)t->r_stop_eff, (double)t->S_p, (double)t->s,
+                     (double)t->d_raw, (double)t->d_min, (double)t->r_stop_eff, (double)t->S_p, (double)t->s,
                      (double)t->sdot, (double)t->d_goal, (double)t->p_W_tcp.v[0], (double)t->p_W_tcp.v[1],
                      (double)t->p_W_tcp.v[2]);
-    n += snprintf(line + n, sizeof line - (size_t)n, ",%.17g,%.17g,%s,%.17g,%.17g,%.17g", (double)t->k_ssm,
+    n += snprintf(line + n, sizeof line - (size_t)n, ",%.17g,%.17g,%s,%.17g,%.17g,%.17g", (double)t->ssm_k,
                   (double)t->v_allow, fwsim_bind_name(t->ssm_bind), (double)t->v_ssm_nom, (double)t->r_caution_eff,
                   d_true);
     for (int i = 0; i < 7; i++) {
@@ -63,10 +63,6 @@ void fwsim_csv_row(FILE *f, sha256_t *hash, const fw_ctrl_telemetry_t *t, double
         fputs(line, f);
     }
 }
-
-static const char *const MONITOR_NAMES[] = {"MON_TICK", "OVERRUN", "MON_STREAM", "MON_ROBOT",
-                                            "IK_FAIL", "SAT_PERSIST", "LEAK_EVT", "RESUME_OK",
-                                            "QDDOT", "TRACK_ERR", "TARGET"};
 
 int fwsim_write_summary(const char *path, const char *scenario_path, const fw_ctrl_cfg_t *cfg,
                         const sim_metrics_t *m, const char *telemetry_sha256)
@@ -155,9 +151,9 @@ int fwsim_write_summary(const char *path, const char *scenario_path, const fw_ct
         cJSON_AddItemToArray(binds, cJSON_CreateNumber(m->joint_speed_binds[i]));
     }
     cJSON *mons = cJSON_AddArrayToObject(o, "monitors_seen");
-    for (unsigned b = 0; b < sizeof MONITOR_NAMES / sizeof MONITOR_NAMES[0]; b++) {
+    for (unsigned b = 0; b < 32u; b++) {
         if (m->monitors_seen & (1u << b)) {
-            cJSON_AddItemToArray(mons, cJSON_CreateString(MONITOR_NAMES[b]));
+            cJSON_AddItemToArray(mons, cJSON_CreateString(fw_ctrl_monitor_name(1u << b)));
         }
     }
     cJSON_AddStringToObject(o, "telemetry_sha256", telemetry_sha256);

@@ -11,56 +11,157 @@
 #include "hrc_lcmt_human_skeleton.h"
 #include "hrc_lcmt_task_command.h"
 
-int fwh_init(fwh_t *h, const fw_scenario_t *sc, int32_t skeleton_source, int32_t task_source, const char **why)
+#include "hrc_lcmt_input_verdict.h"
+
+/* The reason values are the wire's. */
+#define FWH_REASON_WIRE_CHECK(name, value, text) \
+    _Static_assert((value) == HRC_LCMT_INPUT_VERDICT_REASON_##name, "FWH_REASONS vs lcmt_input_verdict: " #name);
+FWH_REASONS(FWH_REASON_WIRE_CHECK)
+#undef FWH_REASON_WIRE_CHECK
+_Static_assert(FWH_INPUT_STATUS == HRC_LCMT_INPUT_VERDICT_KIND_STATUS, "input kinds vs the wire");
+_Static_assert(FWH_INPUT_SKELETON == HRC_LCMT_INPUT_VERDICT_KIND_SKELETON, "input kinds vs the wire");
+_Static_assert(FWH_INPUT_TASK == HRC_LCMT_INPUT_VERDICT_KIND_TASK, "input kinds vs the wire");
+_Static_assert(FWH_INPUT_OWN_TICK == HRC_LCMT_INPUT_VERDICT_KIND_OWN_TICK, "input kinds vs the wire");
+
+const char *fwh_reason_name(fwh_reason_t r)
+{
+    switch (r) {
+#define FWH_REASON_CASE(name, value, text) \
+    case FWH_REASON_##name:                \
+        return text;
+        FWH_REASONS(FWH_REASON_CASE)
+#undef FWH_REASON_CASE
+    default:
+        return "?";
+    }
+}
+
+void fwh_cfg_default(fwh_cfg_t *cfg)
+{
+    memset(cfg, 0, sizeof *cfg);
+    cfg->skeleton_source = 1;
+    cfg->task_source = 2;
+    cfg->cell_id = 1;
+    cfg->auth = false;
+    cfg->seq_window = FWH_SEQ_WINDOW_DEFAULT;
+}
+
+int fwh_init(fwh_t *h, const fw_scenario_t *sc, const fwh_cfg_t *cfg, const char **why)
 {
     memset(h, 0, sizeof *h);
     h->sc = *sc;
-    h->skeleton_source = skeleton_source;
-    h->task_source = task_source;
-    h->skel_last_seq = -1;
-    h->task_last_seq = -1;
+    h->cfg = *cfg;
+    h->skel_seq.last = -1;
+    h->task_seq.last = -1;
     h->last_utime = -1;
+    if (cfg->seq_window < 1u) {
+        *why = "the sequence window must be at least 1 frame";
+        return -1;
+    }
     return (fw_ctrl_init(&h->ctrl, &h->sc.ctrl, why) == FW_OK) ? 0 : -1;
 }
 
-/* The black-channel checks shared by both protected types: CRC on the raw bytes, then (after
- * decoding) source and sequence. */
-static int guard_seq(fwh_counts_t *c, int64_t *last_seq, int32_t source, int32_t expected, int64_t seq)
+/* Record the verdict on the input just handled and count it. */
+static fwh_reason_t judge(fwh_t *h, fwh_input_t kind, fwh_reason_t reason, int64_t input_id)
 {
-    if (source != expected) {
-        c->foreign++;
-        return 0;
-    }
-    if (seq == *last_seq) {
-        c->repeated++;
-        return 0;
-    }
-    if (seq < *last_seq) {
-        c->reordered++;
-        return 0;
-    }
-    return 1;
+    h->verdict.kind = kind;
+    h->verdict.reason = reason;
+    h->verdict.utime = h->now_us;
+    h->verdict.input_id = input_id;
+    uint32_t *n = &h->counts[kind][reason];
+    *n = (*n < UINT32_MAX) ? *n + 1u : *n;
+    return reason;
 }
 
-int fwh_on_skeleton(fwh_t *h, const uint8_t *data, size_t len)
+uint32_t fwh_count(const fwh_t *h, fwh_input_t kind, fwh_reason_t reason)
+{
+    return ((unsigned)kind < FWH_INPUT_KINDS && (unsigned)reason < FWH_REASON_COUNT) ? h->counts[kind][reason] : 0u;
+}
+
+uint32_t fwh_rejected(const fwh_t *h, fwh_input_t kind)
+{
+    uint32_t n = 0u;
+    for (unsigned r = 1u; r < FWH_REASON_COUNT; r++) {
+        n += fwh_count(h, kind, (fwh_reason_t)r);
+    }
+    return n;
+}
+
+/* Checks 1-2 on the raw bytes: CRC (the channel), then the tag (an attacker). */
+static fwh_reason_t guard_bytes(const fwh_t *h, const uint8_t *data, size_t len)
 {
     if (hrc_crc_check(data, len) != HRC_CRC_OK) {
-        h->skel.crc++;
-        return 0;
+        return FWH_REASON_CRC;
+    }
+    if (h->cfg.auth && hrc_auth_check(data, len, h->cfg.key) != HRC_AUTH_OK) {
+        return FWH_REASON_AUTH;
+    }
+    return FWH_REASON_ACCEPTED;
+}
+
+/* Checks 4-5: addressing and source. */
+static fwh_reason_t guard_origin(int32_t cell_id, int32_t cell_expected, int32_t source, int32_t source_expected)
+{
+    if (cell_id != cell_expected) {
+        return FWH_REASON_ADDRESS;
+    }
+    return (source != source_expected) ? FWH_REASON_FOREIGN : FWH_REASON_ACCEPTED;
+}
+
+/* Check 7, after 1-6 passed: the sequence against the last accepted, with the window and the
+ * re-synchronisation of a source that really restarted or jumped. Updates st on acceptance. */
+static fwh_reason_t guard_seq(fwh_seq_t *st, uint32_t window, int64_t seq)
+{
+    fwh_reason_t r = FWH_REASON_ACCEPTED;
+    if (st->last >= 0) {
+        if (seq == st->last) {
+            r = FWH_REASON_REPEATED;
+        } else if (seq < st->last) {
+            r = FWH_REASON_REORDERED;
+        } else if (seq - st->last > (int64_t)window) {
+            r = FWH_REASON_SEQ_JUMP;
+        }
+    }
+    const bool far = (st->last >= 0) && ((seq - st->last > (int64_t)window) || (st->last - seq > (int64_t)window));
+    if (far) {
+        /* far outside the window (a restart or a jump; a recent frame played again is not):
+         * never the new baseline by itself */
+        st->cand_run = (st->cand_run > 0u && seq == st->cand + 1) ? st->cand_run + 1u : 1u;
+        st->cand = seq;
+        if (st->cand_run >= FWH_RESYNC_FRAMES) {
+            r = FWH_REASON_ACCEPTED; /* FWH_RESYNC_FRAMES consecutive frames: the source moved on */
+        }
+    }
+    if (r == FWH_REASON_ACCEPTED) {
+        st->last = seq;
+        st->cand_run = 0u;
+    }
+    return r;
+}
+
+fwh_reason_t fwh_on_skeleton(fwh_t *h, const uint8_t *data, size_t len)
+{
+    fwh_reason_t r = guard_bytes(h, data, len);
+    if (r != FWH_REASON_ACCEPTED) {
+        return judge(h, FWH_INPUT_SKELETON, r, -1);
     }
     hrc_lcmt_human_skeleton m;
     if (hrc_lcmt_human_skeleton_decode(data, 0, (int)len, &m) < 0) {
-        h->skel.malformed++;
-        return 0;
+        return judge(h, FWH_INPUT_SKELETON, FWH_REASON_MALFORMED, -1);
     }
-    int ok = guard_seq(&h->skel, &h->skel_last_seq, m.source_id, h->skeleton_source, m.seq);
-    if (ok && (h->last_utime >= 0) && (h->last_utime - m.sensor_utime > h->sc.ctrl.safety.human.lat_thr_us)) {
-        h->skel.late++; /* captured longer ago than LAT_THR: useless for the stop decision */
-        ok = 0;
+    r = guard_origin(m.cell_id, h->cfg.cell_id, m.source_id, h->cfg.skeleton_source);
+    const safety_human_cfg_t *hc = &h->sc.ctrl.safety.human;
+    if ((r == FWH_REASON_ACCEPTED) && (h->last_utime >= 0)) {
+        if (h->last_utime - m.sensor_utime > hc->lat_thr_us) {
+            r = FWH_REASON_LATE; /* captured longer ago than LAT_THR: useless for the stop decision */
+        } else if (m.sensor_utime - h->last_utime > hc->future_tol_us) {
+            r = FWH_REASON_FUTURE; /* a capture time the controller has not reached */
+        }
     }
-    if (ok) {
-        h->skel_last_seq = m.seq;
-        h->skel.accepted++;
+    if (r == FWH_REASON_ACCEPTED) {
+        r = guard_seq(&h->skel_seq, h->cfg.seq_window, m.seq);
+    }
+    if (r == FWH_REASON_ACCEPTED) {
         safety_skeleton_t *f = &h->frame;
         f->t_us = m.sensor_utime;
         f->seq = (uint32_t)m.seq;
@@ -73,36 +174,50 @@ int fwh_on_skeleton(fwh_t *h, const uint8_t *data, size_t len)
         }
         h->have_frame = true;
     }
+    const int64_t id = m.seq;
     hrc_lcmt_human_skeleton_decode_cleanup(&m);
-    return ok;
+    return judge(h, FWH_INPUT_SKELETON, r, id);
 }
 
-int fwh_on_task(fwh_t *h, const uint8_t *data, size_t len)
+fwh_reason_t fwh_on_task(fwh_t *h, const uint8_t *data, size_t len)
 {
-    if (hrc_crc_check(data, len) != HRC_CRC_OK) {
-        h->task.crc++;
-        return 0;
+    fwh_reason_t r = guard_bytes(h, data, len);
+    if (r != FWH_REASON_ACCEPTED) {
+        return judge(h, FWH_INPUT_TASK, r, -1);
     }
     hrc_lcmt_task_command m;
     if (hrc_lcmt_task_command_decode(data, 0, (int)len, &m) < 0) {
-        h->task.malformed++;
-        return 0;
+        return judge(h, FWH_INPUT_TASK, FWH_REASON_MALFORMED, -1);
     }
-    int ok = guard_seq(&h->task, &h->task_last_seq, m.source_id, h->task_source, m.seq);
-    if (ok && m.command != HRC_LCMT_TASK_COMMAND_COMMAND_START && m.command != HRC_LCMT_TASK_COMMAND_COMMAND_NONE) {
-        h->task.malformed++; /* STOP is not supported by this port yet: refused, counted */
-        ok = 0;
+    r = guard_origin(m.cell_id, h->cfg.cell_id, m.source_id, h->cfg.task_source);
+    if ((r == FWH_REASON_ACCEPTED) && (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_START) &&
+        (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_NONE)) {
+        r = FWH_REASON_UNSUPPORTED; /* STOP is not supported by this port yet: refused, counted */
     }
-    if (ok) {
-        h->task_last_seq = m.seq;
-        h->task.accepted++;
-        if (m.command == HRC_LCMT_TASK_COMMAND_COMMAND_START) {
-            h->goal_W = fw_v3((fw_real)m.p_W_goal[0], (fw_real)m.p_W_goal[1], (fw_real)m.p_W_goal[2]);
-            h->have_goal = true;
-        }
+    if (r == FWH_REASON_ACCEPTED) {
+        r = guard_seq(&h->task_seq, h->cfg.seq_window, m.seq);
     }
+    if ((r == FWH_REASON_ACCEPTED) && (m.command == HRC_LCMT_TASK_COMMAND_COMMAND_START)) {
+        h->goal_W = fw_v3((fw_real)m.p_W_goal[0], (fw_real)m.p_W_goal[1], (fw_real)m.p_W_goal[2]);
+        h->have_goal = true;
+    }
+    const int64_t id = m.seq;
     hrc_lcmt_task_command_decode_cleanup(&m);
-    return ok;
+    return judge(h, FWH_INPUT_TASK, r, id);
+}
+
+int fwh_encode_verdict(const fwh_t *h, int64_t record_seq, int64_t input_seq, uint8_t *buf, int cap)
+{
+    hrc_lcmt_input_verdict m;
+    memset(&m, 0, sizeof m);
+    m.utime = h->verdict.utime;
+    m.record_seq = record_seq;
+    m.input_seq = input_seq;
+    m.kind = (int8_t)h->verdict.kind;
+    m.accepted = (h->verdict.reason == FWH_REASON_ACCEPTED) ? 1 : 0;
+    m.reason = (int32_t)h->verdict.reason;
+    m.input_id = h->verdict.input_id;
+    return hrc_lcmt_input_verdict_encode(buf, 0, cap, &m);
 }
 
 static int32_t sat_flags(uint32_t ik)
@@ -116,23 +231,16 @@ static int32_t sat_flags(uint32_t ik)
     return f;
 }
 
-/* Monitor bits of the wire type; the firmware's other monitors ride above bit 7. */
+/* Monitor bits of the wire type: FW_CTRL_MON_<name> -> MON_<name>, for every row of
+ * FW_CTRL_MON_LIST (a firmware monitor without its wire constant does not compile). */
+#define WIRE_MON_(name, bit, what) f |= ((m & FW_CTRL_MON_##name) != 0u) ? HRC_LCMT_FW_TELEMETRY_MON_##name : 0;
 static int32_t mon_flags(uint32_t m)
 {
     int32_t f = 0;
-    f |= (m & FW_CTRL_MON_TICK) ? HRC_LCMT_FW_TELEMETRY_MON_TICK : 0;
-    f |= (m & FW_CTRL_MON_STREAM) ? HRC_LCMT_FW_TELEMETRY_MON_STREAM : 0;
-    f |= (m & FW_CTRL_MON_IK_FAIL) ? HRC_LCMT_FW_TELEMETRY_IK_FAIL : 0;
-    f |= (m & FW_CTRL_MON_SAT_PERSIST) ? HRC_LCMT_FW_TELEMETRY_SAT_PERSIST : 0;
-    f |= (m & FW_CTRL_MON_LEAK_EVT) ? HRC_LCMT_FW_TELEMETRY_LEAK_EVT : 0;
-    f |= (m & FW_CTRL_MON_RESUME_OK) ? HRC_LCMT_FW_TELEMETRY_RESUME_OK : 0;
-    f |= (m & FW_CTRL_MON_OVERRUN) ? HRC_LCMT_FW_TELEMETRY_OVERRUN : 0;
-    f |= (m & FW_CTRL_MON_ROBOT) ? 128 : 0;
-    f |= (m & FW_CTRL_MON_QDDOT) ? 256 : 0;
-    f |= (m & FW_CTRL_MON_TRACK_ERR) ? 512 : 0;
-    f |= (m & FW_CTRL_MON_TARGET) ? 1024 : 0;
+    FW_CTRL_MON_LIST(WIRE_MON_)
     return f;
 }
+#undef WIRE_MON_
 
 static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_real dq_meas[7], fw_status_t st,
                    fwh_out_t *o)
@@ -163,18 +271,19 @@ static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_re
     m.period = (double)h->sc.ctrl.dt;
     m.scenario = (int8_t)h->sc.ctrl.scenario;
     m.mode = (int8_t)t->mode;
-    m.mode_prev = (int8_t)t->mode_from;
+    m.mode_prev = (int8_t)t->mode_prev;
     m.cause = t->cause;
     m.task_enabled = t->task_enabled ? 1 : 0;
+    m.completed = t->completed ? 1 : 0;
     m.speed_scale = (double)t->speed_scale;
     m.posture_gain = (double)t->posture_gain;
     m.human_ok = ((t->monitors & FW_CTRL_MON_STREAM) == 0u) ? 1 : 0;
-    m.skeleton_seq = h->skel_last_seq;
-    m.skeleton_age = (h->skel_last_seq >= 0) ? 1e-6 * (double)(utime - h->frame.t_us) : NAN;
-    const bool person = t->d_min_raw < SAFETY_D_FAR;
-    m.d_raw = person ? (double)t->d_min_raw : NAN;
-    m.d_min = person ? (double)t->d_cond : NAN;
-    m.d_min_um = person ? (int32_t)lround(1e6 * (double)t->d_cond) : INT32_MAX;
+    m.skeleton_seq = h->skel_seq.last;
+    m.skeleton_age = (h->skel_seq.last >= 0) ? 1e-6 * (double)(utime - h->frame.t_us) : NAN;
+    const bool person = t->d_raw < SAFETY_D_FAR;
+    m.d_raw = person ? (double)t->d_raw : NAN;
+    m.d_min = person ? (double)t->d_min : NAN;
+    m.d_min_um = person ? (int32_t)lround(1e6 * (double)t->d_min) : INT32_MAX;
     m.s_p = (double)t->S_p;
     m.r_stop_eff = (double)t->r_stop_eff;
     for (int i = 0; i < 3; i++) {
@@ -183,10 +292,10 @@ static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_re
         m.p_W_tcp[i] = (double)t->p_W_tcp.v[i];
         m.p_W_ref[i] = (double)t->p_W_des.v[i];
     }
-    m.witness_robot_group = person ? (int8_t)t->w_link : -1;
+    m.witness_robot_link = person ? (int8_t)t->w_link : -1;
     m.witness_human_capsule = person ? (int8_t)t->w_capsule : -1;
     m.v_r = (double)t->v_r;
-    m.ssm_k = (double)t->k_ssm;
+    m.ssm_k = (double)t->ssm_k;
     m.v_allow = (double)t->v_allow;
     m.v_ssm_nom = (double)t->v_ssm_nom;
     m.r_caution_eff = (double)t->r_caution_eff;
@@ -259,35 +368,46 @@ static void tick(fwh_t *h, int64_t now_us, bool fresh, const fw_real q[7], const
     encode(h, now_us, q, dq, st, o);
 }
 
-int fwh_on_status(fwh_t *h, const uint8_t *data, size_t len, fwh_out_t *out)
+fwh_reason_t fwh_on_status(fwh_t *h, const uint8_t *data, size_t len, fwh_out_t *out)
 {
     drake_lcmt_panda_status s;
     if (drake_lcmt_panda_status_decode(data, 0, (int)len, &s) < 0) {
-        h->status_rejected++;
-        return 0;
+        return judge(h, FWH_INPUT_STATUS, FWH_REASON_MALFORMED, -1);
     }
-    int ok = (s.num_joints == 7) && (s.utime > h->last_utime); /* utime monotonicity guard */
+    const int64_t offset = s.robot_utime - s.utime; /* the sender's robot clock against its utime */
+    fwh_reason_t r = (s.num_joints != 7)          ? FWH_REASON_JOINT_COUNT
+                     : (s.utime <= h->last_utime) ? FWH_REASON_UTIME /* monotonicity guard */
+                                                  : FWH_REASON_ACCEPTED;
+    if ((r == FWH_REASON_ACCEPTED) && h->status_latched &&
+        ((s.control_mode != h->status_control_mode) || (offset - h->status_clock_offset > FWH_STATUS_CLOCK_TOL_US) ||
+         (h->status_clock_offset - offset > FWH_STATUS_CLOCK_TOL_US))) {
+        r = FWH_REASON_SOURCE_CHANGE; /* another robot (or a sender playing one) */
+    }
     fw_real q[7], dq[7];
-    for (int i = 0; ok && i < 7; i++) {
+    for (int i = 0; (r == FWH_REASON_ACCEPTED) && i < 7; i++) {
         q[i] = (fw_real)s.joint_position[i];
         dq[i] = (fw_real)s.joint_velocity[i];
     }
     const int64_t utime = s.utime;
+    const int8_t mode = s.control_mode;
     drake_lcmt_panda_status_decode_cleanup(&s);
-    if (!ok) {
-        h->status_rejected++;
-        return 0;
+    if (r != FWH_REASON_ACCEPTED) {
+        return judge(h, FWH_INPUT_STATUS, r, utime);
     }
-    h->status_accepted++;
+    if (!h->status_latched) {
+        h->status_latched = true;
+        h->status_clock_offset = offset;
+        h->status_control_mode = mode;
+    }
     h->last_utime = utime;
     tick(h, utime, true, q, dq, out);
-    return 1;
+    return judge(h, FWH_INPUT_STATUS, FWH_REASON_ACCEPTED, utime);
 }
 
 void fwh_tick_without_status(fwh_t *h, int64_t now_us, fwh_out_t *out)
 {
-    h->ticks_without_status++;
     const fw_real *q = h->ctrl.q_meas_last;
     const fw_real zero[7] = {0};
     tick(h, now_us, false, q, zero, out);
+    (void)judge(h, FWH_INPUT_OWN_TICK, FWH_REASON_ACCEPTED, now_us);
 }
