@@ -105,6 +105,9 @@ static void test_a_refused_speed_bound_on_resume_raises_task_err_and_asks_for_no
     static loop_t L;
     fw_fault_clear();
     loop_setup(&L, 4u, FW_R(0.001)); /* S4: the person stops the LSPB, then releases it */
+    /* stop-and-go: its resume re-plans with v_max bounded by the separation (continuous SSM
+     * re-plans with the bounds in force and slows through k instead: no bound to refuse) */
+    L.cfg.safety.sup.ssm = SAFETY_SSM_STOP_ONLY;
     loop_init(&L);
     bool held = false;
     int resumes = 0;
