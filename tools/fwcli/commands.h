@@ -16,7 +16,8 @@
     X(lspb, "{\"D\",\"theta\",\"v_max\",\"a_max\",\"w_max\",\"alpha_max\",\"j_max\",\"dt\",\"ticks\":n,\"pause\":[[k0,k1],...]} -> {\"s\":[n],\"sdot\":[n]}") \
     X(jacobian, "{\"q\":[7], \"frame\":\"base\"|\"tool\"} -> {\"J\":6x7} at the TCP")    \
     X(distance, "{\"p\",\"a\",\"b\",\"r\"} or {\"a1\",\"b1\",\"r1\",\"a2\",\"b2\",\"r2\"} -> {\"d\",\"w1\",\"w2\"}") \
-    X(supervisor, "{\"cfg\":{...}, \"d_min\":[m per tick], \"valid\":[...]} -> {\"mode\",\"task_enabled\",\"speed_scale\"}")
+    X(supervisor, "{\"cfg\":{...}, \"d_min\":[m per tick], \"valid\":[...]} -> {\"mode\",\"task_enabled\",\"speed_scale\"}") \
+    X(capsules, "{\"q\":[7], \"T_W_B\":4x4, \"skeleton\":11x3, \"T_W_S\":4x4, \"human\":{radii}} (all optional) -> {\"proxies_L\", \"human_cfg\", \"links_W\", \"robot\", \"human\"}")
 
 #define FWCLI_DECLARE(name, help) \
     fwcli_status_t fwcli_cmd_##name(const cJSON *in, cJSON *out, fwcli_err_t *err);
