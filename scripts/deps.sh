@@ -23,6 +23,7 @@ PACKAGES=(
   cppcheck                              # make lint
   qemu-system-arm                       # golden vectors on an emulated Cortex-M7 (MPS2-AN500)
   valgrind                              # make bench: instruction counts per tick (callgrind)
+  chromium                              # headless browser: tools/viz screenshots, the scene.html test
 )
 
 missing=()

@@ -135,6 +135,9 @@ man = dict(run_uid=os.path.basename(run_dir), git_commit=commit, scenario=sc,
 json.dump(man, open(os.path.join(run_dir, 'manifest.json'), 'w'), indent=2)
 PY
 
+# The run in 3D: report/scene.html and scene.png (the report's hero image), before the report.
+viz_rc=0
+PYTHONPATH="tools:$BUILD/lcmtypes/python" FWCLI="$BUILD/bin/fwcli" "$VENV_PY" -m viz "$RUN_DIR" --quiet || viz_rc=$?
 report_rc=0
 PYTHONPATH="tools:$BUILD/lcmtypes/python" "$VENV_PY" -m report "$RUN_DIR" --quiet > "$RUN_DIR/summary.txt" || report_rc=$?
 (cd "$RUN_DIR" && find . -type f ! -name SHA256SUMS ! -name cell.key -print0 | sort -z | xargs -0 sha256sum > SHA256SUMS)
@@ -144,6 +147,7 @@ if [[ $fw_rc -eq 3 || $report_rc -eq 3 ]]; then
   echo "run: the firmware's flight record is incomplete (see $RUN_DIR/fw_host.log and the report's first lines)" >&2
   exit 1
 fi
+[[ $viz_rc -eq 0 ]] || { echo "run: viz failed (exit $viz_rc): no report/scene.html" >&2; exit 1; }
 if [[ $report_rc -ne 0 ]]; then
   echo "run: report failed (exit $report_rc)" >&2
   exit 1

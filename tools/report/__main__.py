@@ -145,10 +145,12 @@ def main(argv=None):
         f"Telemetry from {tel_log}; SIM_TRUTH from {truth_log or tel_log}; scenario "
         f"{scenario or '(none: design defaults)'}; {len(run)} ticks of {s['period_s']:g} s.",
         "Completion: " + metrics.__doc__.split("\n\n")[1].replace("\n", " ")]
+    scene = {k: name for k, name in (("html", "scene.html"), ("png", "scene.png"))
+             if os.path.exists(os.path.join(out, name))}  # tools/viz's, when it ran first (make run)
     with open(os.path.join(out, "report.md"), "w", encoding="utf-8") as f:
-        f.write(page.markdown(title, tabs, made, notes))
+        f.write(page.markdown(title, tabs, made, notes, scene))
     with open(os.path.join(out, "report.html"), "w", encoding="utf-8") as f:
-        f.write(page.html_page(title, tabs, made, notes))
+        f.write(page.html_page(title, tabs, made, notes, scene))
     write_manifest(os.path.join(out, "manifest.json"), tel_log, scenario, run, s, cfg,
                    records={role: c.as_dict() for role, c in checks}, truth_log=truth_log, run_manifest=s["run_manifest"])
     write_sums(out)

@@ -63,8 +63,16 @@ def tables(s):
     return [outcome, caps, leak, drift, joints, prox]
 
 
-def markdown(title, tabs, plots, notes):
+SCENE_CAPTION = ("The run in 3D (tools/viz) at the first stop (HOLD), or at the closest approach when there is "
+                 "none: human capsules coloured by supervisor mode")
+
+
+def markdown(title, tabs, plots, notes, scene=None):
     out = [f"# {title}", ""] + notes + [""]
+    if scene and scene.get("png"):
+        out += [f"![{SCENE_CAPTION}]({scene['png']})", ""]
+    if scene and scene.get("html"):
+        out += [f"3D replay: [{scene['html']}]({scene['html']}) (opens offline)", ""]
     for name, head, rows in tabs:
         out += [f"## {name}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         out += ["| " + " | ".join(r) + " |" for r in rows] + [""]
@@ -72,12 +80,23 @@ def markdown(title, tabs, plots, notes):
     return "\n".join(out)
 
 
-def html_page(title, tabs, plots, notes):
+def html_page(title, tabs, plots, notes, scene=None):
+    """scene: {"html": "scene.html", "png": "scene.png"} (tools/viz's files, either may be absent)."""
     e = html.escape
     out = ["<!DOCTYPE html>", "<html><head><meta charset='utf-8'>", f"<title>{e(title)}</title>",
            "<style>body{font-family:sans-serif;max-width:1000px;margin:auto}table{border-collapse:collapse;"
            "margin-bottom:1em}td,th{border:1px solid #bbb;padding:2px 8px;text-align:left}</style>",
-           "</head><body>", f"<h1>{e(title)}</h1>"] + [f"<p>{e(n)}</p>" for n in notes]
+           "</head><body>", f"<h1>{e(title)}</h1>"]
+    scene = scene or {}
+    if scene.get("png"):
+        img = f"<img src='{e(scene['png'])}' alt='{e(SCENE_CAPTION)}' style='max-width:100%'>"
+        if scene.get("html"):
+            img = f"<a href='{e(scene['html'])}'>{img}</a>"
+        out.append(f"<figure id='hero'>{img}<figcaption>{e(SCENE_CAPTION)}</figcaption></figure>")
+    if scene.get("html"):
+        out.append(f"<p><a href='{e(scene['html'])}'>3D replay of the run</a> (Meshcat, one file, opens offline: "
+                   "Open Controls &gt; Animations for play, pause and the time slider)</p>")
+    out += [f"<p>{e(n)}</p>" for n in notes]
     for name, head, rows in tabs:
         out += [f"<h2>{e(name)}</h2>", "<table>", "<tr>" + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>"]
         out += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in rows]

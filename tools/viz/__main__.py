@@ -76,6 +76,7 @@ def shot_time(fr, first_hold):
 def main(argv=None):
     a = parser().parse_args(argv)
     say = (lambda m: None) if a.quiet else (lambda m: sys.stderr.write(f"{TOOL}: {m}\n"))
+    warn = lambda m: sys.stderr.write(f"{TOOL}: warning: {m}\n")  # noqa: E731 (even with --quiet)
     if a.live:
         from .live import main_live
         return main_live(a)
@@ -90,7 +91,7 @@ def main(argv=None):
         return 0
     why_not = shot.available()
     if why_not:
-        say(f"warning: no screenshot: {why_not}")
+        warn(f"no screenshot: {why_not}")
         return 0
     t, why = shot_time(fr, first_hold)
     res = shot.render(out, [t])
@@ -99,7 +100,7 @@ def main(argv=None):
         f.write(res["png"][0])
     errors = [txt for typ, txt in res["console"] if typ == "error"] + res["page_errors"]
     for e in errors:
-        say(f"warning: browser console: {e}")
+        warn(f"browser console: {e}")
     say(f"wrote {png} at t = {t:.3f} s, {why} (WebGL: {res['info']['renderer']})")
     return 0
 
