@@ -40,8 +40,8 @@ PROXY_OPACITY = 0.22
 BACKGROUND_RGB = (0.98, 0.98, 0.98)  # uniform background (Meshcat's gradient, both ends equal; 0..1)
 # View: the point of W the camera orbits (Meshcat's orbit centre is its scene origin, so the scene
 # root /meshcat is shifted by -VIEW_CENTER_W) and the camera's offset from it in W [m].
-VIEW_CENTER_W = (0.15, -0.25, 0.95)
-CAMERA_OFFSET_W = (1.55, -1.25, 0.65)
+VIEW_CENTER_W = (0.2, -0.3, 1.0)
+CAMERA_OFFSET_W = (1.5, -0.75, 0.55)
 FLOOR_COLOR = 0xdedede
 
 _UUID_NS = uuid.UUID("6f1b7c5e-3f0e-4c1a-9d4e-7a2b8c9d0e1f")
