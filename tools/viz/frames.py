@@ -26,7 +26,7 @@ def build(rec, geom, fps):
         req = {"q": tel["q"][i].tolist(), "T_W_B": gp["T_W_B"], "T_W_S": gp["T_W_S"]}
         if gp["human"]:
             req["human"] = gp["human"]
-        s = runlog.skeleton_at(rec, tel["utime"][i])
+        s = runlog.skeleton_at(rec, i)
         if s is not None and _finite(s):
             req["skeleton"] = s.tolist()
         reqs.append(req)

@@ -72,7 +72,7 @@ def run(lcm_url=None, duration=None, rate_hz=20.0, snapshot=None, scenario=None,
     on("FW_TELEMETRY", lcmt_fw_telemetry.decode, "tel")
     on("HUMAN_SKELETON", lcmt_human_skeleton.decode, "skeleton")
     on("SIM_TRUTH", lcmt_sim_truth.decode, "truth")
-    lc.subscribe("RUN_MANIFEST", lambda _c, d: setattr(st, "manifest_text", lcmt_run_manifest.decode(d).scenario_text))
+    on("RUN_MANIFEST", lambda d: lcmt_run_manifest.decode(d).scenario_text, "manifest_text")
 
     sc = runlog.scenario_from_text(open(scenario, encoding="utf-8").read()) if scenario else {}
     gp = runlog.geometry_params(sc)

@@ -20,7 +20,8 @@ from .fwgeom import ROOT
 MODES = ("INIT", "TRACK", "CAUTION", "HOLD", "RECOVERY", "FAULT")
 TEL_VECTORS = ("q", "p_W_tcp", "p_W_witness_robot", "p_W_witness_human")
 TEL_SCALARS = ("utime", "t", "mode", "mode_prev", "d_raw", "d_min", "r_stop_eff", "human_ok",
-               "witness_robot_group", "witness_human_capsule")
+               "witness_robot_group", "witness_human_capsule", "skeleton_seq")
+INT_SCALARS = ("utime", "skeleton_seq")
 
 
 def _utime_of(data):
@@ -78,12 +79,14 @@ def geometry_params(sc):
 
 
 class Record:
-    """tel[name]: (N,) or (N, k) arrays per FW_TELEMETRY; skel_utime (M,) [us] and skel_p (M, 11, 3)
-    [m] of the accepted skeleton frames (verdict time); truth: {utime: SIM_TRUTH message} (lazy)."""
+    """tel[name]: (N,) or (N, k) arrays per FW_TELEMETRY; skel_utime (M,) [us], skel_seq (M,) and
+    skel_p (M, 11, 3) [m] of the skeleton frames fw_host accepted (verdict time, frame seq);
+    truth: {utime: SIM_TRUTH message} (lazy)."""
 
     def __init__(self):
         self.tel = {}
         self.skel_utime = np.zeros(0, dtype=np.int64)
+        self.skel_seq = {}
         self.skel_p = np.zeros((0, 11, 3))
         self.scenario = {}
         self.run_id = ""
@@ -129,6 +132,7 @@ def read(fw_log, bus_log=None, scenario_path=None):
                     s = lcmt_human_skeleton.decode(pending)
                     su.append(v.utime)
                     sp.append(s.p_W)
+                    rec.skel_seq.setdefault(s.seq, len(sp) - 1)
                 pending = None
             elif ch == "RUN_MANIFEST" and manifest_text is None:
                 m = lcmt_run_manifest.decode(ev.data)
@@ -139,7 +143,7 @@ def read(fw_log, bus_log=None, scenario_path=None):
     if not rows["t"]:
         raise ValueError(f"{fw_log}: no FW_TELEMETRY messages")
     for k in TEL_SCALARS:
-        rec.tel[k] = np.asarray(rows[k], dtype=np.int64 if k == "utime" else np.float64)
+        rec.tel[k] = np.asarray(rows[k], dtype=np.int64 if k in INT_SCALARS else np.float64)
     for k in TEL_VECTORS:
         rec.tel[k] = np.asarray(rows[k], dtype=np.float64)
     rec.skel_utime = np.asarray(su, dtype=np.int64)
@@ -173,10 +177,12 @@ def sample_rows(rec, fps):
     return sorted(i for i in idx if 0 <= i < len(t))
 
 
-def skeleton_at(rec, utime):
-    """The last accepted skeleton (11, 3) at or before utime [us], or None."""
-    k = np.searchsorted(rec.skel_utime, utime, side="right") - 1
-    return None if k < 0 else rec.skel_p[k]
+def skeleton_at(rec, row):
+    """The skeleton (11, 3) of telemetry row `row`: the frame fw_host last accepted and handed to the
+    safety layer, as the row's skeleton_seq names it, or None (-1: no frame yet). (The safety layer
+    may still refuse it, e.g. a bone jump: the mode, FAULT, then says so.)"""
+    k = rec.skel_seq.get(int(rec.tel["skeleton_seq"][row]))
+    return None if k is None else rec.skel_p[k]
 
 
 def first_hold_time(rec):
