@@ -245,7 +245,7 @@ def test_live_mode_draws_the_robot_and_the_mode_the_bus_reports(tmp_path):
     snap = str(tmp_path / "live.html")
     q = [0.2, -0.6, 0.1, -2.1, 0.05, 1.6, 0.7]
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path), FWCLI=FWCLI)
-    p = subprocess.Popen([sys.executable, "-m", "viz", "--live", "--lcm-url", url, "--duration", "6", "--snapshot",
+    p = subprocess.Popen([sys.executable, "-m", "viz", "--live", "--lcm-url", url, "--duration", "3", "--snapshot",
                           snap], env=env, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     lc = lcm.LCM(url)
     stop = threading.Event()
