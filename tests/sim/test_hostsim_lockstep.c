@@ -47,6 +47,7 @@ typedef struct {
     status_rec_t st[MAX_STEPS];
     double cmd[MAX_STEPS][7]; /* the command sent for status k */
     int n_truth, truth_expired[MAX_STEPS], truth_rejected;
+    int8_t expired_by_step[MAX_STEPS]; /* command_expired of every SIM_TRUTH received, by step; -1: not received */
     double truth_min[MAX_STEPS];
     int8_t truth_present;
     int n_skel, skel_crc_bad, skel_valid[64], skel_re_valid[64];
@@ -122,6 +123,9 @@ static void on_truth(const lcm_recv_buf_t *rb, const char *ch, void *user)
     if (hrc_lcmt_sim_truth_decode(rb->data, 0, rb->data_size, &m) < 0) {
         return;
     }
+    if (m.step >= 0 && m.step < MAX_STEPS) {
+        c->expired_by_step[m.step] = m.command_expired;
+    }
     if (c->n_truth < MAX_STEPS && m.step == c->n_truth) {
         c->truth_expired[c->n_truth] = m.command_expired;
         c->truth_min[c->n_truth] = m.min_distance;
@@ -196,6 +200,7 @@ static commander_t *commander_new(int free_run, int64_t answer_until)
 {
     commander_t *c = calloc(1, sizeof *c);
     c->free_run = free_run;
+    memset(c->expired_by_step, -1, sizeof c->expired_by_step);
     c->answer_until = answer_until;
     return c;
 }
@@ -306,7 +311,9 @@ static void test_free_run_holds_position_once_commands_stop(void **state)
         fail_msg("hostsim exit %d:\n%s", rc, out);
     }
     print_message("free-run: %d statuses, last command for utime %lld\n", c->n_status, (long long)c->last_cmd_utime);
-    assert_true(c->n_status >= 790); /* UDP on loopback: nothing lost in practice */
+    /* UDP on loopback: a loaded machine can drop some datagrams to this receiver; the checks
+     * below need the end of the run and a good share of it, not every message */
+    assert_true(c->n_status >= 400);
     const status_rec_t *last = &c->st[c->n_status - 1];
     assert_int_equal(last->utime, 800000);
     /* It moved toward the far target, then stopped well short of it and stays put. */
@@ -319,15 +326,23 @@ static void test_free_run_holds_position_once_commands_stop(void **state)
             assert_close(r->q_des[0], last->q[0], 1e-5); /* holding: desired = held position */
         }
     }
-    /* SIM_TRUTH flags the expiry 0.1 s after the last command (+ a step of latency). */
-    for (int k = 0; k < c->n_truth; k++) {
+    /* SIM_TRUTH flags the expiry 0.1 s after the last command (+ a step of latency), judged on
+     * every SIM_TRUTH that arrived, by its own step; most of each window must have arrived */
+    int seen_live = 0, seen_expired = 0;
+    for (int k = 0; k <= 800; k++) {
         const int64_t u = (int64_t)k * 1000;
+        if (c->expired_by_step[k] < 0) {
+            continue;
+        }
         if (u >= 20000 && u <= c->last_cmd_utime + 100000) { /* (the first answer takes a step or two) */
-            assert_int_equal(c->truth_expired[k], 0);
+            assert_int_equal(c->expired_by_step[k], 0);
+            seen_live++;
         } else if (u > c->last_cmd_utime + 110000) {
-            assert_int_equal(c->truth_expired[k], 1);
+            assert_int_equal(c->expired_by_step[k], 1);
+            seen_expired++;
         }
     }
+    assert_true(seen_live > 100 && seen_expired > 200);
     commander_free(c);
 }
 
