@@ -14,7 +14,7 @@
 #                 (bit-reproducible); MODE=free-run: real-time pacing, fw_host --hal real
 #                 under SCHED_FIFO where permitted.
 # Exit status: 0 done, 1 a process failed or the firmware record is incomplete, 2 bad scenario.
-# For tests: RUN_DURATION=S shortens the run; FW_HOST_ARGS="..." adds fw_host options (e.g. a tiny
+# For tests: RUN_VIZ=0 skips the 3D scene; RUN_DURATION=S shortens the run; FW_HOST_ARGS="..." adds fw_host options (e.g. a tiny
 # record ring and a stalled writer, to see a drop fail the run).
 set -euo pipefail
 SCENARIO=${1:-s4}
@@ -137,6 +137,11 @@ man = dict(run_uid=os.path.basename(run_dir), git_commit=commit, scenario=sc,
 json.dump(man, open(os.path.join(run_dir, 'manifest.json'), 'w'), indent=2)
 PY
 
+# The run in 3D: report/scene.html and scene.png (the report's hero image), before the report.
+viz_rc=0
+if [[ "${RUN_VIZ:-1}" != 0 ]]; then  # RUN_VIZ=0 (tests): no 3D scene
+  PYTHONPATH="tools:$BUILD/lcmtypes/python" FWCLI="$BUILD/bin/fwcli" "$VENV_PY" -m viz "$RUN_DIR" --quiet || viz_rc=$?
+fi
 report_rc=0
 PYTHONPATH="tools:$BUILD/lcmtypes/python" "$VENV_PY" -m report "$RUN_DIR" --quiet > "$RUN_DIR/summary.txt" || report_rc=$?
 (cd "$RUN_DIR" && find . -type f ! -name SHA256SUMS ! -name cell.key -print0 | sort -z | xargs -0 sha256sum > SHA256SUMS)
@@ -146,6 +151,7 @@ if [[ $fw_rc -eq 3 || $report_rc -eq 3 ]]; then
   echo "run: the firmware's flight record is incomplete (see $RUN_DIR/fw_host.log and the report's first lines)" >&2
   exit 1
 fi
+[[ $viz_rc -eq 0 ]] || { echo "run: viz failed (exit $viz_rc): no report/scene.html" >&2; exit 1; }
 if [[ $report_rc -ne 0 ]]; then
   echo "run: report failed (exit $report_rc)" >&2
   exit 1

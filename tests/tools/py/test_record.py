@@ -65,7 +65,7 @@ def test_five_runs_with_both_cores_busy_give_complete_records_that_replay_identi
 
 def test_a_full_ring_is_a_counted_drop_recorded_in_the_record_stated_in_the_summary_and_fails_the_run(tmp_path):
     from hrc import lcmt_record_status
-    env = dict(os.environ, RUN_DURATION="2", FW_HOST_ARGS="--record-ring 65536 --record-stall-ms 1500",
+    env = dict(os.environ, RUN_VIZ="0", RUN_DURATION="2", FW_HOST_ARGS="--record-ring 65536 --record-stall-ms 1500",
                VENV_PY=os.environ.get("VENV_PY", sys.executable))
     r = subprocess.run(["scripts/run_scenario.sh", "s4", os.environ.get("FW_BUILD", "build")], cwd=ROOT, env=env,
                        capture_output=True, text=True, timeout=300)
@@ -99,7 +99,7 @@ def _fifo_permitted():
 
 @pytest.mark.skipif(not _fifo_permitted(), reason="SCHED_FIFO is not permitted here (needs root or CAP_SYS_NICE)")
 def test_free_run_under_load_with_the_real_time_option_has_no_overrun(tmp_path):
-    env = dict(os.environ, RUN_DURATION="5", MODE="free-run", VENV_PY=os.environ.get("VENV_PY", sys.executable))
+    env = dict(os.environ, RUN_VIZ="0", RUN_DURATION="5", MODE="free-run", VENV_PY=os.environ.get("VENV_PY", sys.executable))
     with cpu_load():
         r = subprocess.run(["scripts/run_scenario.sh", "s4", os.environ.get("FW_BUILD", "build")], cwd=ROOT, env=env,
                            capture_output=True, text=True, timeout=300)
