@@ -32,6 +32,8 @@ static const rf_field_t telemetry_fields[] = {
     TF(d_raw, RF_F64, 1), TF(d_min, RF_F64, 1), TF(d_min_um, RF_I32, 1), TF(s_p, RF_F64, 1),
     TF(r_stop_eff, RF_F64, 1), TF(p_W_witness_robot, RF_F64, 3), TF(p_W_witness_human, RF_F64, 3),
     TF(witness_robot_link, RF_I8, 1), TF(witness_human_capsule, RF_I8, 1), TF(v_r, RF_F64, 1),
+    TF(ssm_k, RF_F64, 1), TF(v_allow, RF_F64, 1), TF(v_ssm_nom, RF_F64, 1), TF(r_caution_eff, RF_F64, 1),
+    TF(ssm_bind, RF_I8, 1),
     TF(s, RF_F64, 1), TF(sdot, RF_F64, 1), TF(p_W_tcp, RF_F64, 3), TF(quat_W_tcp, RF_F64, 4),
     TF(p_W_ref, RF_F64, 3), TF(e_pos, RF_F64, 1), TF(e_rot, RF_F64, 1), TF(twist_B_cmd, RF_F64, 6),
     TF(q, RF_F64, 7), TF(dq, RF_F64, 7), TF(dq_cmd, RF_F64, 7), TF(q_cmd, RF_F64, 7),

@@ -20,7 +20,7 @@ from .fwgeom import ROOT
 MODES = ("INIT", "TRACK", "CAUTION", "HOLD", "RECOVERY", "FAULT")
 TEL_VECTORS = ("q", "p_W_tcp", "p_W_witness_robot", "p_W_witness_human")
 TEL_SCALARS = ("utime", "t", "mode", "mode_prev", "d_raw", "d_min", "r_stop_eff", "human_ok",
-               "witness_robot_group", "witness_human_capsule", "skeleton_seq")
+               "witness_robot_link", "witness_human_capsule", "skeleton_seq")
 INT_SCALARS = ("utime", "skeleton_seq")
 
 
