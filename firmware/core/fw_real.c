@@ -3,9 +3,9 @@
 
 bool fw_all_finite(const fw_real *v, uint32_t n)
 {
-    bool ok = true;
+    fw_real z = FW_R(0.0); /* stays +0 while every v_i - v_i is +0 (finite); NaN otherwise */
     for (uint32_t i = 0u; i < n; i++) {
-        ok = ok && fw_isfinite(v[i]);
+        z += v[i] - v[i];
     }
-    return ok;
+    return z == FW_R(0.0);
 }

@@ -61,9 +61,11 @@ static inline fw_real fw_ceil(fw_real x) { return ceil(x); }
 
 #define FW_PI FW_R(3.14159265358979323846)
 
-/* True when x is neither NaN nor +-Inf. Written without isfinite() so that it also holds
- * under -ffast-math style flags: NaN fails x == x, Inf fails the magnitude test. */
-static inline bool fw_isfinite(fw_real x) { return (x == x) && (fw_fabs(x) <= FW_REAL_MAX); }
+/* True when x is neither NaN nor +-Inf: x - x is +0 for every finite x and NaN for NaN and
+ * +-Inf (IEEE 754), and NaN fails ==. One subtraction and one compare, no branch and no libm
+ * call, so the compiler inlines it everywhere (the -Os target build too). The builds never use
+ * -ffinite-math-only (under which no finiteness test survives). */
+static inline bool fw_isfinite(fw_real x) { return (x - x) == FW_R(0.0); }
 
 static inline fw_real fw_min(fw_real a, fw_real b) { return (a < b) ? a : b; }
 static inline fw_real fw_max(fw_real a, fw_real b) { return (a > b) ? a : b; }
@@ -73,7 +75,8 @@ static inline fw_real fw_clamp(fw_real x, fw_real lo, fw_real hi)
 }
 static inline fw_real fw_sq(fw_real x) { return x * x; }
 
-/* True when all n entries of v are finite. n is bounded by the caller's array size. */
+/* True when all n entries of v are finite. n is bounded by the caller's array size.
+ * Branch-free: sum of v_i - v_i is +0 exactly when every entry is finite. */
 bool fw_all_finite(const fw_real *v, uint32_t n);
 
 #ifdef __cplusplus

@@ -60,7 +60,11 @@ static inline fw_vec3_t fw_v3_cross(fw_vec3_t a, fw_vec3_t b)
                  a.v[0] * b.v[1] - a.v[1] * b.v[0]);
 }
 static inline fw_real fw_v3_norm(fw_vec3_t a) { return fw_sqrt(fw_v3_dot(a, a)); }
-static inline bool fw_v3_isfinite(fw_vec3_t a) { return fw_all_finite(a.v, 3u); }
+/* All three components finite (fw_isfinite's x - x test, summed: no call, no branch). */
+static inline bool fw_v3_isfinite(fw_vec3_t a)
+{
+    return ((a.v[0] - a.v[0]) + (a.v[1] - a.v[1]) + (a.v[2] - a.v[2])) == FW_R(0.0);
+}
 
 /* a / |a|, or the zero vector when |a| <= tiny (no division by zero, no NaN). */
 fw_vec3_t fw_v3_normalize(fw_vec3_t a, fw_real tiny);

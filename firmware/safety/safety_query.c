@@ -8,38 +8,99 @@
  *   direction between the capsule cores, which equals it whenever the bodies are apart and
  *   stays defined when they overlap).
  * Every active proxy is paired with every active human volume: a full scan, O(N_r N_c) with
- * N_r <= SAFETY_MAX_PROXIES and N_c <= SAFETY_NUM_HUMAN_CAPSULES (§4.2.7). The hard minimum is
- * what gates the supervisor; the smooth minimum (always <= the hard one) is for shaping only.
+ * N_r <= SAFETY_MAX_PROXIES and N_c <= SAFETY_NUM_HUMAN_CAPSULES (§4.2.7), no broad phase, so
+ * the cost is the same whether the person is far away or wrapped around the arm. The hard
+ * minimum gates the supervisor; the smooth minimum (always <= the hard one) is for shaping.
+ *
+ * How (issue 15), in three steps:
+ *  1. Validation once per query: every active proxy and human capsule is checked (finite end
+ *     points, finite non-negative radius, group in range) while it is packed into a structure
+ *     of arrays (query_soa_t), not inside every pair.
+ *  2. Distances of every pair (dist_lanes: one proxy against all human lanes, a fixed-length
+ *     loop without calls over the arrays). Clamped closed form for the closest points of
+ *     a1 + s d1 and a2 + t d2 with w = a1 - a2, a = d1.d1, b = d1.d2, e = d2.d2, c = d1.w,
+ *     f = d2.w (Ericson, Real-Time Collision Detection, 5.1.9, written with clamps instead of
+ *     branches):
+ *         s0 = clamp(s_line, 0, 1),     s_line = -(w . (d2 x n)) / |n|^2,  n = d1 x d2
+ *         t  = clamp((f + s0 b) / e, 0, 1)                      (0 when e = 0: a sphere)
+ *         s  = clamp((t b - c) / a, 0, 1)                       (0 when a = 0)
+ *         core = |w + s d1 - t d2|,  d = core - r1 - r2.
+ *     s_line is the line-line stationary point from cross products (rounding ~eps/sin(angle),
+ *     not the eps/sin^2 of (b f - c e)/(a e - b^2)); its one division is guarded by
+ *     max(|n|^2, QUERY_NN_MIN): for (near-)parallel lines any s0 in [0,1] will do, because
+ *     t is then the best t for s0 and s the best s for that t, and along parallel lines that
+ *     two-step projection reaches the minimum distance. 1/a and 1/e are per capsule, not per
+ *     pair. Only the distance is kept per pair.
+ *  3. Witnesses only for the minima: the pair that wins each group (first strictly smaller
+ *     distance in pair order, as before) is re-evaluated with safety_dist_capsule_capsule
+ *     (safety_distance.c, the five-candidate routine): its witnesses, normal and distance are
+ *     exactly those of a pair-by-pair scan with that routine; the global minimum is the
+ *     smallest of the group winners (the earliest pair on a tie).
+ * Smooth minima without two exp per pair: one streaming sum per group,
+ *     S_g = sum_{i in g} exp(-(x_i - m_g) / tau),   smin_g = m_g - tau log S_g,
+ * and the global one from the group sums, S = sum_g S_g exp(-(m_g - m) / tau) with
+ * m = min_g m_g (exact rewriting: at most one exp per pair plus one per group). Terms below
+ * exp(-QUERY_SMIN_K) relative to the running minimum are dropped (bounded exact reformulation):
+ * every dropped term is < e^-K while S >= 1, so with N <= 24 x 9 = 216 pairs the smooth minima
+ * change by at most tau log(1 + N e^-K) <= tau N e^-K = 2.75e-12 tau (K = 32), i.e. 2.8e-14 m
+ * at the default tau = 0.01 m. tests/safety/test_query_equiv.c checks all of it against the
+ * previous query (tests/safety/ref_query_v1.h).
  */
 #include "safety.h"
 
 #include "fw_fault.h"
 
-/* Streaming smooth minimum: m = running minimum, sum = sum_i exp(-(x_i - m) / tau), so that
- * smin = m - tau log(sum) (§4.2.5) with every exponent <= 0 (no overflow, no array). */
+/* Lanes of the human side: the 9 volumes padded to an even count, so the per-proxy loop has a
+ * fixed trip count that SSE2 (2 doubles) and the compiler's cheap vectoriser handle without an
+ * epilogue. The padding lane is a zero capsule at the origin and never read back. */
+#define QUERY_LANES 10u
+/* Guard of the one division per pair: |d1 x d2|^2 below this (parallel or zero-length
+ * segments) divides by this instead (any s0 in [0, 1] then gives the same distance, above). */
+#define QUERY_NN_MIN FW_R(1e-30)
+/* Smooth-minimum cut-off: terms exp(-z) with z > K are dropped (bound in the header). */
+#define QUERY_SMIN_K FW_R(32.0)
+
+/* Human side as a structure of arrays [m, W]: segment start, direction b - a, 1/|b - a|^2
+ * (0 for a sphere), radius. */
+typedef struct {
+    fw_real ax[QUERY_LANES], ay[QUERY_LANES], az[QUERY_LANES];
+    fw_real dx[QUERY_LANES], dy[QUERY_LANES], dz[QUERY_LANES];
+    fw_real inv_e[QUERY_LANES];
+    fw_real r[QUERY_LANES];
+    bool active[QUERY_LANES];
+    uint32_t n_active;
+} query_soa_t;
+
+/* One robot proxy as the other body [m, W]: start, direction, 1/|d|^2 (0 for a sphere) and
+ * the padded radius r_k + rho_r. */
+typedef struct {
+    fw_real ax, ay, az, dx, dy, dz, inv_a, r;
+} query_proxy_t;
+
+/* Streaming smooth-minimum sum of one group: m = running minimum, sum = sum exp(-(x - m)/tau),
+ * every exponent <= 0 (no overflow), terms below e^-K dropped. */
 typedef struct {
     uint32_t n;
     fw_real m;
     fw_real sum;
 } smin_acc_t;
 
-static void smin_add(smin_acc_t *a, fw_real x, fw_real tau)
+static void smin_add(smin_acc_t *acc, fw_real x, fw_real inv_tau)
 {
-    if (a->n == 0u) {
-        a->m = x;
-        a->sum = FW_R(1.0);
-    } else if (x < a->m) {
-        a->sum = a->sum * fw_exp(-(a->m - x) / tau) + FW_R(1.0);
-        a->m = x;
+    if (acc->n == 0u) {
+        acc->m = x;
+        acc->sum = FW_R(1.0);
+    } else if (x < acc->m) {
+        const fw_real z = (acc->m - x) * inv_tau;
+        acc->sum = (z > QUERY_SMIN_K) ? FW_R(1.0) : ((acc->sum * fw_exp(-z)) + FW_R(1.0));
+        acc->m = x;
     } else {
-        a->sum += fw_exp(-(x - a->m) / tau);
+        const fw_real z = (x - acc->m) * inv_tau;
+        if (z <= QUERY_SMIN_K) {
+            acc->sum += fw_exp(-z);
+        }
     }
-    a->n++;
-}
-
-static fw_real smin_value(const smin_acc_t *a, fw_real tau)
-{
-    return (a->n == 0u) ? SAFETY_D_FAR : (a->m - tau * fw_log(a->sum));
+    acc->n++;
 }
 
 void safety_dist_cfg_default(safety_dist_cfg_t *cfg)
@@ -89,6 +150,156 @@ static void out_fail(safety_dist_out_t *out)
     }
 }
 
+/* FW_OK, FW_ERR_NANINF (non-finite point or radius) or FW_ERR_ARG (negative radius): the
+ * checks safety_dist_capsule_capsule makes, once per capsule instead of once per pair. */
+static fw_status_t capsule_check(const safety_capsule_t *c, fw_real radius)
+{
+    const fw_real z = (c->a.v[0] - c->a.v[0]) + (c->a.v[1] - c->a.v[1]) + (c->a.v[2] - c->a.v[2]) +
+                      (c->b.v[0] - c->b.v[0]) + (c->b.v[1] - c->b.v[1]) + (c->b.v[2] - c->b.v[2]) +
+                      (radius - radius);
+    if (!(z == FW_R(0.0))) { /* x - x is NaN exactly when x is NaN or +-Inf */
+        return FW_ERR_NANINF;
+    }
+    return (radius < FW_R(0.0)) ? FW_ERR_ARG : FW_OK;
+}
+
+static fw_real inv_len2(fw_real dx, fw_real dy, fw_real dz)
+{
+    const fw_real dd = (dx * dx) + (dy * dy) + (dz * dz);
+    return (dd > FW_R(0.0)) ? (FW_R(1.0) / dd) : FW_R(0.0);
+}
+
+static fw_status_t pack_human(const safety_capsule_t human[SAFETY_NUM_HUMAN_CAPSULES], query_soa_t *h)
+{
+    fw_status_t st = FW_OK;
+    h->n_active = 0u;
+    for (uint32_t c = 0u; c < QUERY_LANES; c++) {
+        const bool real = (c < SAFETY_NUM_HUMAN_CAPSULES) && human[c].active;
+        const fw_vec3_t a = real ? human[c].a : fw_v3_zero();
+        const fw_vec3_t b = real ? human[c].b : fw_v3_zero();
+        h->ax[c] = a.v[0];
+        h->ay[c] = a.v[1];
+        h->az[c] = a.v[2];
+        h->dx[c] = b.v[0] - a.v[0];
+        h->dy[c] = b.v[1] - a.v[1];
+        h->dz[c] = b.v[2] - a.v[2];
+        h->r[c] = real ? human[c].radius : FW_R(0.0);
+        h->active[c] = real;
+        h->inv_e[c] = FW_R(0.0);
+        if (real) {
+            const fw_status_t cs = capsule_check(&human[c], human[c].radius);
+            st = (st == FW_OK) ? cs : st;
+            if (cs == FW_OK) {
+                h->inv_e[c] = inv_len2(h->dx[c], h->dy[c], h->dz[c]);
+            }
+            h->n_active++;
+        }
+    }
+    return st;
+}
+
+static query_proxy_t pack_proxy(const safety_capsule_t *rk, fw_real radius)
+{
+    query_proxy_t p;
+    p.ax = rk->a.v[0];
+    p.ay = rk->a.v[1];
+    p.az = rk->a.v[2];
+    p.dx = rk->b.v[0] - rk->a.v[0];
+    p.dy = rk->b.v[1] - rk->a.v[1];
+    p.dz = rk->b.v[2] - rk->a.v[2];
+    p.inv_a = inv_len2(p.dx, p.dy, p.dz);
+    p.r = radius;
+    return p;
+}
+
+/* Signed surface distance of proxy p to every human lane (step 2 of the header) [m]. */
+static void dist_lanes(const query_proxy_t *p, const query_soa_t *h, fw_real d[QUERY_LANES])
+{
+    for (uint32_t c = 0u; c < QUERY_LANES; c++) {
+        const fw_real wx = p->ax - h->ax[c];
+        const fw_real wy = p->ay - h->ay[c];
+        const fw_real wz = p->az - h->az[c];
+        const fw_real ex = h->dx[c];
+        const fw_real ey = h->dy[c];
+        const fw_real ez = h->dz[c];
+        const fw_real b = (p->dx * ex) + (p->dy * ey) + (p->dz * ez);
+        const fw_real cw = (p->dx * wx) + (p->dy * wy) + (p->dz * wz);
+        const fw_real f = (ex * wx) + (ey * wy) + (ez * wz);
+        /* n = d1 x d2, u = d2 x n, s_line = -(w . u) / |n|^2 */
+        const fw_real nx = (p->dy * ez) - (p->dz * ey);
+        const fw_real ny = (p->dz * ex) - (p->dx * ez);
+        const fw_real nz = (p->dx * ey) - (p->dy * ex);
+        const fw_real nn = (nx * nx) + (ny * ny) + (nz * nz);
+        const fw_real ux = (ey * nz) - (ez * ny);
+        const fw_real uy = (ez * nx) - (ex * nz);
+        const fw_real uz = (ex * ny) - (ey * nx);
+        const fw_real s_num = -((wx * ux) + (wy * uy) + (wz * uz));
+        const fw_real s0 = fw_clamp(s_num / fw_max(nn, QUERY_NN_MIN), FW_R(0.0), FW_R(1.0));
+        const fw_real t = fw_clamp((f + (s0 * b)) * h->inv_e[c], FW_R(0.0), FW_R(1.0));
+        const fw_real s = fw_clamp(((t * b) - cw) * p->inv_a, FW_R(0.0), FW_R(1.0));
+        const fw_real vx = (wx + (s * p->dx)) - (t * ex);
+        const fw_real vy = (wy + (s * p->dy)) - (t * ey);
+        const fw_real vz = (wz + (s * p->dz)) - (t * ez);
+        d[c] = (fw_sqrt((vx * vx) + (vy * vy) + (vz * vz)) - p->r) - h->r[c];
+    }
+}
+
+/* Step 3: the witnesses of the pair (k, c) from the five-candidate routine. */
+static fw_status_t witness_pair(const safety_robot_caps_t *robot, fw_real rho_r,
+                                const safety_capsule_t human[SAFETY_NUM_HUMAN_CAPSULES],
+                                uint32_t k, uint32_t c, safety_pair_t *p)
+{
+    const safety_capsule_t *rk = &robot->cap[k];
+    const safety_capsule_t *hc = &human[c];
+    safety_dist_t dd;
+    /* body 1 = robot proxy (padded by rho_r, §4.2.3), body 2 = human volume */
+    const fw_status_t st =
+        safety_dist_capsule_capsule(rk->a, rk->b, rk->radius + rho_r, hc->a, hc->b, hc->radius, &dd);
+    if (st != FW_OK) {
+        return st;
+    }
+    p->valid = true;
+    p->d = dd.d;
+    p->w_rob_W = dd.w1;
+    p->w_hum_W = dd.w2;
+    p->n_W = fw_v3_scale(dd.n, FW_R(-1.0)); /* human -> robot: away from the person */
+    p->proxy = (uint8_t)k;
+    p->link = robot->link[k];
+    p->capsule = (uint8_t)c;
+    return FW_OK;
+}
+
+static fw_real smin_value(const smin_acc_t *a, fw_real tau)
+{
+    return (a->n == 0u) ? SAFETY_D_FAR : (a->m - tau * fw_log(a->sum));
+}
+
+/* Global smooth minimum from the group sums: S = sum_g S_g exp(-(m_g - m) / tau). */
+static fw_real smin_global(const smin_acc_t grp[SAFETY_NUM_GROUPS], fw_real tau, fw_real inv_tau)
+{
+    bool any = false;
+    fw_real m = FW_R(0.0);
+    for (uint32_t g = 0u; g < SAFETY_NUM_GROUPS; g++) {
+        if ((grp[g].n > 0u) && (!any || (grp[g].m < m))) {
+            m = grp[g].m;
+            any = true;
+        }
+    }
+    if (!any) {
+        return SAFETY_D_FAR;
+    }
+    fw_real sum = FW_R(0.0);
+    for (uint32_t g = 0u; g < SAFETY_NUM_GROUPS; g++) {
+        if (grp[g].n > 0u) {
+            const fw_real z = (grp[g].m - m) * inv_tau;
+            if (z <= QUERY_SMIN_K) {
+                sum += (z > FW_R(0.0)) ? (grp[g].sum * fw_exp(-z)) : grp[g].sum;
+            }
+        }
+    }
+    return m - tau * fw_log(sum);
+}
+
 fw_status_t safety_dist_query(const safety_dist_cfg_t *cfg, const safety_robot_caps_t *robot,
                               const safety_capsule_t human[SAFETY_NUM_HUMAN_CAPSULES],
                               safety_dist_out_t *out)
@@ -100,11 +311,22 @@ fw_status_t safety_dist_query(const safety_dist_cfg_t *cfg, const safety_robot_c
         out_fail(out);
         return FW_ERR_ARG;
     }
-    smin_acc_t all = {0u, FW_R(0.0), FW_R(0.0)};
+    query_soa_t h;
+    const fw_status_t hst = pack_human(human, &h);
+    const fw_real inv_tau = FW_R(1.0) / cfg->tau;
     smin_acc_t grp[SAFETY_NUM_GROUPS];
+    uint32_t win_k[SAFETY_NUM_GROUPS];
+    uint32_t win_c[SAFETY_NUM_GROUPS];
+    fw_real win_d[SAFETY_NUM_GROUPS];
     for (uint32_t g = 0u; g < SAFETY_NUM_GROUPS; g++) {
-        grp[g] = all;
+        grp[g].n = 0u;
+        grp[g].m = FW_R(0.0);
+        grp[g].sum = FW_R(0.0);
+        win_k[g] = 0u;
+        win_c[g] = 0u;
+        win_d[g] = FW_R(0.0);
     }
+    fw_real bad = FW_R(0.0); /* sum of d - d over every pair: NaN if any distance is not finite */
     for (uint32_t k = 0u; k < robot->n; k++) {
         const safety_capsule_t *rk = &robot->cap[k];
         const uint32_t g = robot->group[k];
@@ -115,44 +337,63 @@ fw_status_t safety_dist_query(const safety_dist_cfg_t *cfg, const safety_robot_c
             out_fail(out);
             return FW_ERR_ARG;
         }
+        if (h.n_active == 0u) {
+            continue;
+        }
+        const fw_real radius = rk->radius + cfg->rho_r;
+        fw_status_t st = capsule_check(rk, radius);
+        st = (st == FW_OK) ? hst : st;
+        if (st != FW_OK) {
+            out_fail(out);
+            return st;
+        }
+        const query_proxy_t p = pack_proxy(rk, radius);
+        fw_real d[QUERY_LANES];
+        dist_lanes(&p, &h, d);
         for (uint32_t c = 0u; c < SAFETY_NUM_HUMAN_CAPSULES; c++) {
-            const safety_capsule_t *hc = &human[c];
-            if (!hc->active) {
+            if (!h.active[c]) {
                 continue;
             }
-            safety_dist_t dd;
-            /* body 1 = robot proxy (padded by rho_r, §4.2.3), body 2 = human volume */
-            const fw_status_t st = safety_dist_capsule_capsule(rk->a, rk->b, rk->radius + cfg->rho_r,
-                                                               hc->a, hc->b, hc->radius, &dd);
-            if (st != FW_OK) {
-                out_fail(out);
-                return st;
+            const fw_real x = d[c];
+            bad += x - x;
+            if ((grp[g].n == 0u) || (x < win_d[g])) {
+                win_d[g] = x;
+                win_k[g] = k;
+                win_c[g] = c;
             }
-            safety_pair_t p;
-            p.valid = true;
-            p.d = dd.d;
-            p.w_rob_W = dd.w1;
-            p.w_hum_W = dd.w2;
-            p.n_W = fw_v3_scale(dd.n, FW_R(-1.0)); /* human -> robot: away from the person */
-            p.proxy = (uint8_t)k;
-            p.link = robot->link[k];
-            p.capsule = (uint8_t)c;
-            if (!out->min.valid || (p.d < out->min.d)) {
-                out->min = p;
-            }
-            if (!out->group[g].valid || (p.d < out->group[g].d)) {
-                out->group[g] = p;
-            }
-            out->d_capsule[c] = fw_min(out->d_capsule[c], p.d);
-            smin_add(&all, p.d, cfg->tau);
-            smin_add(&grp[g], p.d, cfg->tau);
+            out->d_capsule[c] = fw_min(out->d_capsule[c], x);
+            smin_add(&grp[g], x, inv_tau);
         }
     }
-    out->pairs = all.n;
-    out->d_smooth = smin_value(&all, cfg->tau);
+    if (!(bad == FW_R(0.0))) {
+        out_fail(out);
+        return FW_ERR_NANINF; /* overflow of huge but finite inputs */
+    }
+    uint32_t pairs = 0u;
     for (uint32_t g = 0u; g < SAFETY_NUM_GROUPS; g++) {
+        pairs += grp[g].n;
+        if (grp[g].n == 0u) {
+            continue;
+        }
+        const fw_status_t st = witness_pair(robot, cfg->rho_r, human, win_k[g], win_c[g], &out->group[g]);
+        if (st != FW_OK) {
+            out_fail(out);
+            return st;
+        }
+        const safety_pair_t *pg = &out->group[g];
+        /* global: smallest distance, the earliest pair (proxy-major order) on a tie */
+        if (!out->min.valid || (pg->d < out->min.d) ||
+            ((pg->d == out->min.d) && ((pg->proxy < out->min.proxy) ||
+                                       ((pg->proxy == out->min.proxy) && (pg->capsule < out->min.capsule))))) {
+            out->min = *pg;
+        }
+        /* the sums are relative to the running minimum of step 2; referring them to the
+         * winner's own distance (they differ by rounding only) keeps smin_g <= d_g exactly */
+        grp[g].m = pg->d;
         out->d_group_smooth[g] = smin_value(&grp[g], cfg->tau);
     }
+    out->pairs = pairs;
+    out->d_smooth = smin_global(grp, cfg->tau, inv_tau);
     if (!fw_isfinite(out->d_smooth)) {
         out_fail(out);
         return FW_ERR_NANINF;
