@@ -69,6 +69,8 @@ typedef struct {
     fw_mat_t U;              /* m x m orthonormal: left singular vectors in columns 0..k-1, then
                                 a deterministic completion of the basis */
     fw_mat_t V;              /* n x n orthonormal: right singular vectors, completed likewise */
+    bool full;               /* true: U and V complete bases; false (ik_svd_thin, m < n): V has
+                                only its columns 0..k-1 (the right singular vectors), rest zero */
 } ik_svd_t;
 
 /* A = U diag(s) V^T (A m x n, 1 <= m, n <= 7). Deterministic, allocation-free.
@@ -79,6 +81,11 @@ typedef struct {
 fw_status_t ik_svd(const fw_mat_t *A, ik_svd_t *out);
 /* Same with a smaller sweep bound, 1 <= max_sweeps <= IK_SVD_MAX_SWEEPS (FW_ERR_ARG otherwise). */
 fw_status_t ik_svd_bounded(const fw_mat_t *A, uint32_t max_sweeps, ik_svd_t *out);
+/* Thin SVD: for m < n the same s, U and first k columns of V bit for bit as ik_svd, without
+ * completing V to a full basis (columns k..n-1 zero, out->full = false); for m >= n the same as
+ * ik_svd. Enough for the DLS (ik_dls_*), ik_manip_dir (U is complete) and the projector
+ * N = I - V_r V_r^T; ik_step uses it (issue 15: the completion was 61 % of the 3x7 SVD). */
+fw_status_t ik_svd_thin(const fw_mat_t *A, ik_svd_t *out);
 
 /* Numerical rank: number of s_i > max(sigma_tol, max(m, n) * FW_EPS * s_0) (0 for A = 0).
  * ik_svd_rank_tol returns that effective tolerance [units of A]. */
@@ -155,8 +162,8 @@ fw_status_t ik_manip_dir(const ik_svd_t *svd, fw_real rank_tol, const fw_vec_t *
 #define IK_LEAK_THR FW_R(1e-6)
 
 /* Exact projector onto the numerical null space from the SVD (DESIGN 12.2):
- * N = I - V_r V_r^T = sum_{i >= rank} v_i v_i^T (n x n; computed in the second form, so N is
- * exactly symmetric). */
+ * N = I - V_r V_r^T = sum_{i >= rank} v_i v_i^T (n x n), computed in the first form from the r
+ * right singular vectors only (so a thin SVD will do); exactly symmetric. */
 fw_status_t ik_nullspace_projector(const ik_svd_t *svd, uint32_t rank, fw_mat_t *N);
 
 /* ||J v||_2 (J m x n, v n entries) [task units]. */

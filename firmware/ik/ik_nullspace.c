@@ -6,6 +6,7 @@
  * J N = U diag(s lambda^2 / (s^2 + lambda^2)) V^T (DESIGN 12.2). We use the projector onto the
  * numerical null space of the SVD instead:
  *     N = I - V_r V_r^T = sum_{i >= r} v_i v_i^T,   r = numerical rank (ik_svd_rank),
+ * formed as I - V_r V_r^T from the r singular vectors (a thin SVD suffices),
  * so J N = sum_{i >= r} s_i u_i v_i^T with every s_i (i >= r) below the rank tolerance
  * max(sigma_tol, max(m, n) eps s_0): ||J N|| is at the rounding level, N = N^T = N^2.
  *
@@ -35,15 +36,19 @@ fw_status_t ik_nullspace_projector(const ik_svd_t *svd, uint32_t rank, fw_mat_t 
     if (rank > svd->k) {
         return FW_ERR_ARG;
     }
-    /* N[a][b] = sum_{i = rank}^{n-1} V[a][i] V[b][i]: the products commute and are summed in the
-     * same order for (a, b) and (b, a), so N is symmetric bit for bit. */
+    /* N[a][b] = delta_ab - sum_{i < rank} V[a][i] V[b][i] (issue 15: from V_r, r <= 6 columns,
+     * instead of the n - r completion columns): the products commute and are summed in the same
+     * order for (a, b) and (b, a), so N is symmetric bit for bit; computed for a <= b and
+     * mirrored. Equal to sum_{i >= r} v_i v_i^T up to rounding (V orthonormal). */
     for (uint32_t a = 0u; a < n; a++) {
-        for (uint32_t b = 0u; b < n; b++) {
+        for (uint32_t b = a; b < n; b++) {
             fw_real acc = FW_R(0.0);
-            for (uint32_t i = rank; i < n; i++) {
+            for (uint32_t i = 0u; i < rank; i++) {
                 acc += svd->V.a[a][i] * svd->V.a[b][i];
             }
-            N->a[a][b] = acc;
+            const fw_real v = ((a == b) ? FW_R(1.0) : FW_R(0.0)) - acc;
+            N->a[a][b] = v;
+            N->a[b][a] = v;
         }
     }
     return FW_OK;

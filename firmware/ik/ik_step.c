@@ -158,9 +158,13 @@ static fw_status_t secondary(const ik_cfg_t *cfg, const ik_in_t *in, const fw_ma
     fw_real nb[NJ];
     (void)fw_vec_from_array(&bias, NJ, out->qdot_bias);
     ik_mat_vec(&ik->N, NJ, NJ, bias.v, nb);
-    /* rounding level of J_t N bias (see ik_leak_threshold) */
+    /* rounding level of J_t N bias (see ik_leak_threshold). N = I - V_r V_r^T (issue 15) has
+     * entry errors of a few eps independent of how much of the bias it removes, so the level
+     * scales with ||bias||, not ||N bias||: measured max ||J N b|| / (eps ||J||_F ||b||) = 2.3
+     * over 2 x 10^5 Panda Jacobians (3x7 and 6x7, double and float), against the 8 n = 56 here
+     * (with ||N b|| the previous sum-form projector exceeded 56 on 0.06 % of them). */
     const fw_real roundoff = ((FW_R(8.0) * (fw_real)NJ) * FW_EPS) * fw_mat_norm_fro(J_task) *
-                             ik_norm(nb, NJ);
+                             ik_norm(bias.v, NJ);
     const fw_real thr = ik_leak_threshold(cfg->leak_thr, cfg->leak_frac, in->leak_frac_active,
                                           x_norm, roundoff);
     ik_leak_t leak;
@@ -208,7 +212,7 @@ static fw_status_t step_checked(ik_t *ik, const ik_cfg_t *cfg, const ik_in_t *in
     fw_vec_t x_w;
     fw_real x_norm = FW_R(0.0);
     build_task(cfg, in, sq_w, &J_task, ik, &x_w, &x_norm);
-    const fw_status_t svd_st = ik_svd(&ik->Jt, &ik->svd);
+    const fw_status_t svd_st = ik_svd_thin(&ik->Jt, &ik->svd); /* V_r is all N needs */
     if (svd_st == FW_ERR_NOCONV) {
         out->flags |= IK_FLAG_NOCONV; /* reported; the factorization is still orthonormal */
     } else if (svd_st != FW_OK) {

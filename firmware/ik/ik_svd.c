@@ -134,7 +134,7 @@ static void norms_and_sort(fw_mat_t *G, fw_mat_t *W, uint32_t p, uint32_t k, fw_
     }
 }
 
-fw_status_t ik_svd_bounded(const fw_mat_t *A, uint32_t max_sweeps, ik_svd_t *out)
+static fw_status_t svd_run(const fw_mat_t *A, uint32_t max_sweeps, bool full, ik_svd_t *out)
 {
     if (out == NULL) {
         return FW_ERR_ARG;
@@ -144,6 +144,7 @@ fw_status_t ik_svd_bounded(const fw_mat_t *A, uint32_t max_sweeps, ik_svd_t *out
         return FW_ERR_ARG;
     }
     set_identity_sizes(out, A->rows, A->cols);
+    out->full = true; /* the identities of the error returns are complete bases */
     if ((A->rows < 1u) || (A->rows > FW_MAT_MAX) || (A->cols < 1u) || (A->cols > FW_MAT_MAX)) {
         return FW_ERR_SIZE;
     }
@@ -193,17 +194,30 @@ fw_status_t ik_svd_bounded(const fw_mat_t *A, uint32_t max_sweeps, ik_svd_t *out
     }
     out->sweeps = (uint8_t)sweeps;
     norms_and_sort(G, W, p, k, out->s);
-    /* Left (m >= n) or right (m < n) singular vectors: g_c / s_c, completed to a basis. */
-    ik_complete_basis(G, p, k, out->s, SVD_ZERO_COL);
+    /* Left (m >= n) or right (m < n) singular vectors: g_c / s_c, completed to a basis (or,
+     * thin with m < n, only the k right singular vectors: the other columns of V stay zero). */
+    const bool thin = !full && !tall; /* U (m >= n) is always completed: ik_manip_dir uses it */
+    ik_complete_basis(G, p, k, thin ? k : p, out->s, SVD_ZERO_COL);
+    out->full = !thin;
     for (uint32_t c = 0u; c < k; c++) {
         out->s[c] *= amax;
     }
     return converged ? FW_OK : FW_ERR_NOCONV;
 }
 
+fw_status_t ik_svd_bounded(const fw_mat_t *A, uint32_t max_sweeps, ik_svd_t *out)
+{
+    return svd_run(A, max_sweeps, true, out);
+}
+
 fw_status_t ik_svd(const fw_mat_t *A, ik_svd_t *out)
 {
-    return ik_svd_bounded(A, IK_SVD_MAX_SWEEPS, out);
+    return svd_run(A, IK_SVD_MAX_SWEEPS, true, out);
+}
+
+fw_status_t ik_svd_thin(const fw_mat_t *A, ik_svd_t *out)
+{
+    return svd_run(A, IK_SVD_MAX_SWEEPS, false, out);
 }
 
 fw_real ik_svd_rank_tol(const ik_svd_t *svd, fw_real sigma_tol)

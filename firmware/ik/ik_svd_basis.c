@@ -14,6 +14,8 @@
  * columns are orthogonal to IK_SVD_TOL already); a candidate that loses more than half its norm
  * (only possible after FW_ERR_NOCONV) is replaced by a canonical vector, so Q is orthonormal in
  * every case.
+ * The thin SVD (ik_svd_thin) stops after column k - 1: the completion columns k..p-1, 61 % of
+ * the 3x7 SVD's instructions, are not needed by N = I - V_r V_r^T (ik_nullspace.c) or the DLS.
  */
 #include "ik_internal.h"
 
@@ -53,10 +55,11 @@ static uint32_t best_canonical(const fw_mat_t *Q, uint32_t p, uint32_t c)
     return best;
 }
 
-void ik_complete_basis(fw_mat_t *Q, uint32_t p, uint32_t k, const fw_real *norm,
+void ik_complete_basis(fw_mat_t *Q, uint32_t p, uint32_t k, uint32_t cols, const fw_real *norm,
                        fw_real zero_norm)
 {
-    for (uint32_t c = 0u; c < p; c++) {
+    const uint32_t last = (cols < p) ? cols : p;
+    for (uint32_t c = 0u; c < last; c++) {
         fw_real v[FW_MAT_MAX] = {FW_R(0.0)};
         fw_real len = FW_R(0.0);
         if ((c < k) && (norm[c] > zero_norm)) {

@@ -247,7 +247,8 @@ static void test_fractional_cap_limits_the_leak_to_a_fraction_of_the_task_twist(
         assert_int_equal(ik_nullspace_projector(&s, ik_svd_rank(&s, FW_R(0.0)), &N), FW_OK);
         fw_vec_t nb;
         assert_int_equal(fw_mat_apply(&N, &bias, &nb), FW_OK);
-        const fw_real roundoff = FW_R(8.0) * FW_R(7.0) * FW_EPS * fw_mat_norm_fro(&J) * fw_vec_norm(&nb);
+        /* the rounding level of I - V_r V_r^T applied to b scales with ||b|| (ik_step.c) */
+        const fw_real roundoff = FW_R(8.0) * FW_R(7.0) * FW_EPS * fw_mat_norm_fro(&J) * fw_vec_norm(&bias);
         const fw_real thr0 = ik_leak_threshold(IK_LEAK_THR, FW_R(0.05), true, FW_R(0.0), roundoff);
         assert_int_equal(ik_leak_clamp(&J, &N, &bias, thr0, &sec, &info), FW_OK);
         if (!(info.beta == FW_R(1.0))) {

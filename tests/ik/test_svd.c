@@ -333,6 +333,62 @@ static void test_rank_counts_singular_values_above_the_tolerance(void **state)
     }
 }
 
+/* ik_svd_thin (issue 15): s, U and the first k columns of V bit-identical to ik_svd for every
+ * shape, the rest of V zero when m < n (identical to ik_svd when m >= n); and the projector
+ * N = I - V_r V_r^T from the thin result equals sum_{i >= r} v_i v_i^T from the full basis
+ * within 1e-14 (double) / 2e-6 (float), exactly symmetric. */
+static void test_thin_svd_keeps_the_singular_vectors_bit_for_bit(void **state)
+{
+    (void)state;
+    test_rng_t rng;
+    test_rng_seed(&rng, 1515u);
+    double worst_n = 0.0;
+    for (int it = 0; it < 4000; it++) {
+        const uint32_t m = 1u + test_rng_below(&rng, 7u);
+        const uint32_t n = 1u + test_rng_below(&rng, 7u);
+        fw_mat_t A = random_mat(&rng, m, n);
+        if ((it % 5) == 0) { /* rank deficient: a repeated column */
+            for (uint32_t r = 0u; r < m; r++) {
+                A.a[r][n - 1u] = A.a[r][0];
+            }
+        }
+        ik_svd_t f, t;
+        assert_int_equal(ik_svd(&A, &f), ik_svd_thin(&A, &t));
+        assert_true(f.full);
+        assert_int_equal(t.full, m >= n);
+        assert_int_equal(t.k, f.k);
+        assert_int_equal(t.sweeps, f.sweeps);
+        assert_memory_equal(t.s, f.s, sizeof f.s);
+        for (uint32_t r = 0u; r < m; r++) {
+            assert_memory_equal(t.U.a[r], f.U.a[r], sizeof(fw_real) * m);
+        }
+        for (uint32_t r = 0u; r < n; r++) {
+            for (uint32_t c = 0u; c < n; c++) {
+                if ((c < f.k) || (m >= n)) {
+                    assert_memory_equal(&t.V.a[r][c], &f.V.a[r][c], sizeof(fw_real));
+                } else {
+                    assert_true(t.V.a[r][c] == FW_R(0.0));
+                }
+            }
+        }
+        const uint32_t rank = ik_svd_rank(&t, FW_R(0.0));
+        fw_mat_t N;
+        assert_int_equal(ik_nullspace_projector(&t, rank, &N), FW_OK);
+        for (uint32_t a = 0u; a < n; a++) {
+            for (uint32_t b = 0u; b < n; b++) {
+                double acc = 0.0;
+                for (uint32_t i = rank; i < n; i++) {
+                    acc += (double)f.V.a[a][i] * (double)f.V.a[b][i];
+                }
+                worst_n = fmax(worst_n, fabs((double)N.a[a][b] - acc));
+                assert_true(N.a[a][b] == N.a[b][a]);
+            }
+        }
+    }
+    printf("    largest |(I - V_r V_r^T) - sum_{i>=r} v_i v_i^T|: %.3g\n", worst_n);
+    assert_le(worst_n, TOL(1e-14, 2e-6));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -344,6 +400,7 @@ int main(void)
         cmocka_unit_test(test_svd_reports_noconv_at_the_sweep_bound_with_usable_bases),
         cmocka_unit_test(test_svd_refuses_nan_inf_bad_sizes_and_overflowing_input),
         cmocka_unit_test(test_rank_counts_singular_values_above_the_tolerance),
+        cmocka_unit_test(test_thin_svd_keeps_the_singular_vectors_bit_for_bit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
