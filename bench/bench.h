@@ -53,6 +53,11 @@ typedef struct {
  * is above the tabletop and the TCP 10 cm above it), a random person (1 kHz frames).
  * Returns false if fw_ctrl_init refused (it never should: the bench then stops). */
 bool bench_ep_init(bench_ep_t *ep, uint64_t seed, uint32_t index);
+/* true: every episode is adversarial (issue 15): the start posture and, every tick, the
+ * person wrapped around the arm (bench_adv.h, gap BENCH_ADV_GAP) instead of the synthetic
+ * person's motion; set from the environment (BENCH_ADV=1) by the drivers. */
+extern bool bench_adversarial;
+#define BENCH_ADV_GAP 0.02 /* [m] between each anchored joint's volume and its proxy */
 /* Fill ep->in for the next tick: measured q, dq from the plant, the person's frame. */
 void bench_ep_input(bench_ep_t *ep);
 /* The tick itself (ep->in -> ep->out), then nothing else. */

@@ -10,7 +10,7 @@
 //   J_t = rows of J (m = 3: S1..S4's translational task, m = 6: the full pose task),
 //   J_t = U S V^T, rank r (s_i > max(m, n) eps s_0), f_i = s_i / (s_i^2 + lambda^2),
 //   qdot = V diag(f) U^T xdot + (I - V_r V_r^T) b.
-// Firmware: kin_fk, kin_jacobian, ik_svd, ik_svd_rank, ik_dls_apply, ik_nullspace_projector,
+// Firmware: kin_fk, kin_jacobian, ik_svd_thin (what ik_step uses since issue 15: no completion of V), ik_svd_rank, ik_dls_apply, ik_nullspace_projector,
 // fw_mat_apply. Eigen: Matrix4d products, JacobiSVD<Matrix<double,m,7>> (ComputeFullU |
 // ComputeFullV), the same formulas with Eigen expressions. Both in double, -O2, SSE2 only.
 #include <Eigen/Dense>
@@ -138,7 +138,7 @@ struct Fw {
             }
         }
         ik_svd_t svd;
-        (void)ik_svd(&Jt, &svd);
+        (void)ik_svd_thin(&Jt, &svd);
         const uint32_t rank = ik_svd_rank(&svd, 0.0);
         fw_vec_t x, qt, b, nb;
         (void)fw_vec_from_array(&x, M, in.xdot);
@@ -161,7 +161,7 @@ struct Fw {
             }
         }
         ik_svd_t svd;
-        (void)ik_svd(&Jt, &svd);
+        (void)ik_svd_thin(&Jt, &svd);
         return svd.s[M - 1] + svd.V.a[0][0];
     }
 };
@@ -248,7 +248,7 @@ void agreement(const std::vector<Input> &in, double *max_diff, double *max_norm,
             }
         }
         ik_svd_t svd;
-        (void)ik_svd(&Jt, &svd);
+        (void)ik_svd_thin(&Jt, &svd);
         *rank_deficient += (ik_svd_rank(&svd, 0.0) < static_cast<uint32_t>(M));
     }
 }

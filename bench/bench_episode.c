@@ -4,7 +4,35 @@
 #include <string.h>
 
 #include "bench.h"
+#include "bench_adv.h"
 #include "kin.h"
+
+bool bench_adversarial = false;
+
+/* Adversarial episodes: the start posture is drawn until the person wrapped around it
+ * (bench_adv.h) is a frame the safety chain accepts with every proxy within 5 cm. */
+static bool adversarial_ok(const fw_ctrl_cfg_t *cfg, const fw_real q[PANDA_NUM_JOINTS])
+{
+    fw_vec3_t p[SAFETY_NUM_SKEL_JOINTS];
+    if (bench_adv_joints(cfg, q, (fw_real)BENCH_ADV_GAP, p) != FW_OK) {
+        return false;
+    }
+    static safety_human_t h;
+    safety_skeleton_t fr;
+    memset(&fr, 0, sizeof fr);
+    fr.t_us = 1000;
+    fr.seq = 1u;
+    bench_adv_frame(cfg, p, &fr);
+    if (safety_human_init(&h, &cfg->safety.human) != FW_OK ||
+        safety_human_update(&h, &cfg->safety.human, &fr, 1000) != FW_OK) {
+        return false;
+    }
+    kin_frames_t f;
+    safety_robot_caps_t caps;
+    return kin_fk(&cfg->kin, q, &f) == FW_OK &&
+           safety_proxies_pose(&cfg->safety.proxies, &cfg->safety.T_W_B, &f, &caps) == FW_OK &&
+           bench_adv_coverage(&caps, h.cap) <= 0.05;
+}
 
 /* A start posture: uniform inside the limits less 10 % of each range; every link origin at
  * least 5 cm above the tabletop (the base plane) and the TCP at least 10 cm above it, so the
@@ -41,6 +69,9 @@ bool bench_ep_init(bench_ep_t *ep, uint64_t seed, uint32_t index)
         return false;
     }
     random_posture(&r, &ep->cfg.kin, ep->q0);
+    for (int attempt = 0; bench_adversarial && attempt < 1000 && !adversarial_ok(&ep->cfg, ep->q0); attempt++) {
+        random_posture(&r, &ep->cfg.kin, ep->q0);
+    }
     ep->plant_cfg.dt = ep->cfg.dt;
     ep->plant_cfg.tau = 0.0;
     sim_plant_init(&ep->plant, ep->q0);
@@ -64,6 +95,13 @@ bool bench_ep_init(bench_ep_t *ep, uint64_t seed, uint32_t index)
 void bench_ep_input(bench_ep_t *ep)
 {
     sim_loop_input(&ep->plant, &ep->human_cfg, &ep->human_seq, ep->ctrl.tick, ep->cfg.dt, &ep->frame, &ep->in);
+    if (bench_adversarial && ep->in.human != NULL) {
+        /* the same stamp and sequence number, the joints wrapped around the measured posture */
+        fw_vec3_t p[SAFETY_NUM_SKEL_JOINTS];
+        if (bench_adv_joints(&ep->cfg, ep->plant.q, (fw_real)BENCH_ADV_GAP, p) == FW_OK) {
+            bench_adv_frame(&ep->cfg, p, &ep->frame);
+        }
+    }
 }
 
 fw_status_t bench_ep_tick(bench_ep_t *ep)

@@ -23,6 +23,7 @@
 #include <valgrind/callgrind.h>
 
 #include "bench.h"
+#include "bench_adv.h"
 
 /* Entries of src (n per tick, run order) other than UINT32_MAX, optionally without the first
  * tick of each episode, copied into dst; returns how many. */
@@ -207,11 +208,11 @@ static int cmd_callgrind(uint32_t episodes, uint32_t measure, uint64_t seed)
                 CALLGRIND_DUMP_STATS_AT(name);
                 const fw_ctrl_telemetry_t *t = &ep.out.tel;
                 printf("cg e%u.k%u status=%d mode=%s from=%s phase=%u sweeps=%u rank=%u ik_flags=0x%x "
-                       "sup_flags=0x%x monitors=0x%x d_min=%.4f human=%d\n",
+                       "sup_flags=0x%x monitors=0x%x d_min=%.4f human=%d cover=%.4f\n",
                        e, k, (int)ep.last_status, safety_mode_name((safety_mode_t)t->mode),
                        safety_mode_name((safety_mode_t)mode_before), t->traj_phase, ep.ctrl.ik.svd.sweeps,
                        (unsigned)(t->n_sigma), t->ik_flags, t->sup_flags, t->monitors, t->d_min_raw,
-                       ep.in.human != NULL);
+                       ep.in.human != NULL, bench_adv_coverage(&ep.ctrl.safety.robot, ep.ctrl.safety.human.cap));
                 n++;
             } else {
                 (void)bench_ep_tick(&ep);
@@ -275,6 +276,9 @@ static uint64_t arg_u64(const char *s, uint64_t def)
 int main(int argc, char **argv)
 {
     const char *cmd = (argc > 1) ? argv[1] : "";
+    const char *adv = getenv("BENCH_ADV");
+    bench_adversarial = (adv != NULL) && (strcmp(adv, "1") == 0);
+    printf("adversarial=%d\n", bench_adversarial ? 1 : 0);
     if (strcmp(cmd, "time") == 0) {
         return cmd_time(arg_u64(argc > 2 ? argv[2] : NULL, 1000000u), arg_u64(argc > 3 ? argv[3] : NULL, 1u));
     }

@@ -25,7 +25,8 @@ BENCH_CXXFLAGS  := -std=c++17 -O2 -g -ffp-contract=off -fno-math-errno -DNDEBUG 
                    $(FW_INC) -isystem /usr/include/eigen3
 BENCH_TICK_BIN  := $(BENCH_BUILD)/bench_tick
 BENCH_EIGEN_BIN := $(BENCH_BUILD)/bench_eigen
-BENCH_COMMON_OBJS := $(BENCH_BUILD)/obj/bench_episode.o $(BENCH_BUILD)/obj/bench_hal.o $(BENCH_BUILD)/obj/bench_util.o
+BENCH_COMMON_OBJS := $(BENCH_BUILD)/obj/bench_episode.o $(BENCH_BUILD)/obj/bench_hal.o $(BENCH_BUILD)/obj/bench_util.o \
+                     $(BENCH_BUILD)/obj/bench_adv.o
 
 $(BENCH_BUILD)/obj/%.o: bench/%.c
 	@mkdir -p $(@D)

@@ -107,13 +107,19 @@ fw_status_t safety_proxies_pose(const safety_proxy_cfg_t *cfg, const fw_tf_t *T_
     if (st != FW_OK) {
         return st;
     }
+    /* T_W_L = T_W_B T_B_L once per link (link 0 is the base frame itself), not once per proxy:
+     * the same products, so the same bits, for 8 links instead of up to 24 proxies */
+    fw_tf_t T_W_L[PANDA_NUM_JOINTS + 1u];
+    T_W_L[0] = *T_W_B;
+    for (uint32_t l = 1u; l <= PANDA_NUM_JOINTS; l++) {
+        T_W_L[l] = fw_tf_mul(T_W_B, &f->T_B_L[l - 1u]);
+    }
     bool finite = true;
     for (uint32_t i = 0u; i < cfg->n; i++) {
         const safety_proxy_t *p = &cfg->p[i];
-        /* T_W_L = T_W_B T_B_L; link 0 is the base frame itself */
-        const fw_tf_t T_W_L = (p->link == 0u) ? *T_W_B : fw_tf_mul(T_W_B, &f->T_B_L[p->link - 1u]);
-        out->cap[i].a = fw_tf_apply(&T_W_L, p->a_L);
-        out->cap[i].b = fw_tf_apply(&T_W_L, p->b_L);
+        const fw_tf_t *T = &T_W_L[p->link]; /* link <= PANDA_NUM_JOINTS: safety_proxy_cfg_check */
+        out->cap[i].a = fw_tf_apply(T, p->a_L);
+        out->cap[i].b = fw_tf_apply(T, p->b_L);
         out->cap[i].radius = p->radius;
         out->cap[i].active = true;
         out->link[i] = p->link;

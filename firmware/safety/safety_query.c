@@ -46,6 +46,15 @@
  * at the default tau = 0.01 m. tests/safety/test_query_equiv.c checks all of it against the
  * previous query (tests/safety/ref_query_v1.h).
  */
+/* The clamps of dist_lanes are selects, which GCC if-converts (and on the host vectorises over
+ * the lanes: two doubles per SSE2 operation) only when it may assume that FP comparisons do
+ * not trap. -fno-trapping-math changes no result: the same IEEE operations in the same order;
+ * only the FP exception flags could differ, and the firmware never reads them. So the float
+ * bits stay those of the target. For this file only (before the includes, so that the inline
+ * helpers of the headers are compiled the same way and stay inlinable). */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-trapping-math")
+#endif
 #include "safety.h"
 
 #include "fw_fault.h"
@@ -65,16 +74,18 @@
 typedef struct {
     fw_real ax[QUERY_LANES], ay[QUERY_LANES], az[QUERY_LANES];
     fw_real dx[QUERY_LANES], dy[QUERY_LANES], dz[QUERY_LANES];
-    fw_real inv_e[QUERY_LANES];
+    fw_real e[QUERY_LANES];     /* |b - a|^2 [m^2] */
+    fw_real inv_e[QUERY_LANES]; /* 1 / e, 0 for a sphere [1/m^2] */
     fw_real r[QUERY_LANES];
-    bool active[QUERY_LANES];
-    uint32_t n_active;
+    uint8_t cap[QUERY_LANES];   /* human capsule index of lane l (active ones first, in order) */
+    uint32_t n_active;          /* lanes 0..n_active-1 are the active capsules */
+    uint32_t n_pairs;           /* lane pairs to compute: ceil(n_active / 2) */
 } query_soa_t;
 
 /* One robot proxy as the other body [m, W]: start, direction, 1/|d|^2 (0 for a sphere) and
  * the padded radius r_k + rho_r. */
 typedef struct {
-    fw_real ax, ay, az, dx, dy, dz, inv_a, r;
+    fw_real ax, ay, az, dx, dy, dz, a, inv_a, r;
 } query_proxy_t;
 
 /* Streaming smooth-minimum sum of one group: m = running minimum, sum = sum exp(-(x - m)/tau),
@@ -85,6 +96,62 @@ typedef struct {
     fw_real sum;
 } smin_acc_t;
 
+/* exp(-z) for 0 <= z <= QUERY_SMIN_K, the only arguments the smooth minima need:
+ * exp(-z) = 2^-k exp(r), k = nearest integer to z / ln 2 (<= 47), r = k ln 2 - z in
+ * [-ln2/2, ln2/2] (ln 2 split in two so k ln2_hi is exact), exp(r) by its Taylor polynomial:
+ * degree 12 in double (truncation < 2e-16 relative), 7 in float (< 2e-9), Horner; only IEEE
+ * +, -, *, the table below and one float-to-integer conversion, so the float build gives the
+ * target's bits. Relative error a few ulps: in the smooth minimum at most tau x 1e-15. */
+#define QUERY_EXP_TABLE 48u
+static const fw_real POW2_NEG[QUERY_EXP_TABLE] = {
+    FW_R(0x1p-0),  FW_R(0x1p-1),  FW_R(0x1p-2),  FW_R(0x1p-3),  FW_R(0x1p-4),  FW_R(0x1p-5),
+    FW_R(0x1p-6),  FW_R(0x1p-7),  FW_R(0x1p-8),  FW_R(0x1p-9),  FW_R(0x1p-10), FW_R(0x1p-11),
+    FW_R(0x1p-12), FW_R(0x1p-13), FW_R(0x1p-14), FW_R(0x1p-15), FW_R(0x1p-16), FW_R(0x1p-17),
+    FW_R(0x1p-18), FW_R(0x1p-19), FW_R(0x1p-20), FW_R(0x1p-21), FW_R(0x1p-22), FW_R(0x1p-23),
+    FW_R(0x1p-24), FW_R(0x1p-25), FW_R(0x1p-26), FW_R(0x1p-27), FW_R(0x1p-28), FW_R(0x1p-29),
+    FW_R(0x1p-30), FW_R(0x1p-31), FW_R(0x1p-32), FW_R(0x1p-33), FW_R(0x1p-34), FW_R(0x1p-35),
+    FW_R(0x1p-36), FW_R(0x1p-37), FW_R(0x1p-38), FW_R(0x1p-39), FW_R(0x1p-40), FW_R(0x1p-41),
+    FW_R(0x1p-42), FW_R(0x1p-43), FW_R(0x1p-44), FW_R(0x1p-45), FW_R(0x1p-46), FW_R(0x1p-47),
+};
+
+static fw_real exp_neg(fw_real z)
+{
+    const fw_real INV_LN2 = FW_R(1.44269504088896338700);
+#ifdef FW_REAL_FLOAT
+    const fw_real LN2_HI = FW_R(0.69287109375);          /* 11 significant bits */
+    const fw_real LN2_LO = FW_R(2.76086822850629687e-4);
+#else
+    const fw_real LN2_HI = FW_R(6.93147180369123816490e-01); /* fdlibm's split */
+    const fw_real LN2_LO = FW_R(1.90821492927058770002e-10);
+#endif
+    const uint32_t k0 = (uint32_t)((z * INV_LN2) + FW_R(0.5)); /* z >= 0: truncation = floor */
+    const uint32_t k = (k0 < QUERY_EXP_TABLE) ? k0 : (QUERY_EXP_TABLE - 1u);
+    const fw_real kf = (fw_real)k;
+    const fw_real r = ((kf * LN2_HI) - z) + (kf * LN2_LO);
+#ifdef FW_REAL_FLOAT
+    fw_real p = FW_R(1.0) / FW_R(5040.0);
+    p = (p * r) + (FW_R(1.0) / FW_R(720.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(120.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(24.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(6.0));
+#else
+    fw_real p = FW_R(1.0) / FW_R(479001600.0);
+    p = (p * r) + (FW_R(1.0) / FW_R(39916800.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(3628800.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(362880.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(40320.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(5040.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(720.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(120.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(24.0));
+    p = (p * r) + (FW_R(1.0) / FW_R(6.0));
+#endif
+    p = (p * r) + FW_R(0.5);
+    p = (p * r) + FW_R(1.0);
+    p = (p * r) + FW_R(1.0);
+    return p * POW2_NEG[k];
+}
+
 static void smin_add(smin_acc_t *acc, fw_real x, fw_real inv_tau)
 {
     if (acc->n == 0u) {
@@ -92,12 +159,12 @@ static void smin_add(smin_acc_t *acc, fw_real x, fw_real inv_tau)
         acc->sum = FW_R(1.0);
     } else if (x < acc->m) {
         const fw_real z = (acc->m - x) * inv_tau;
-        acc->sum = (z > QUERY_SMIN_K) ? FW_R(1.0) : ((acc->sum * fw_exp(-z)) + FW_R(1.0));
+        acc->sum = (z > QUERY_SMIN_K) ? FW_R(1.0) : ((acc->sum * exp_neg(z)) + FW_R(1.0));
         acc->m = x;
     } else {
         const fw_real z = (x - acc->m) * inv_tau;
         if (z <= QUERY_SMIN_K) {
-            acc->sum += fw_exp(-z);
+            acc->sum += exp_neg(z);
         }
     }
     acc->n++;
@@ -163,37 +230,43 @@ static fw_status_t capsule_check(const safety_capsule_t *c, fw_real radius)
     return (radius < FW_R(0.0)) ? FW_ERR_ARG : FW_OK;
 }
 
-static fw_real inv_len2(fw_real dx, fw_real dy, fw_real dz)
+static void lane_set(query_soa_t *h, uint32_t l, fw_vec3_t a, fw_vec3_t b, fw_real r)
 {
-    const fw_real dd = (dx * dx) + (dy * dy) + (dz * dz);
-    return (dd > FW_R(0.0)) ? (FW_R(1.0) / dd) : FW_R(0.0);
+    h->ax[l] = a.v[0];
+    h->ay[l] = a.v[1];
+    h->az[l] = a.v[2];
+    h->dx[l] = b.v[0] - a.v[0];
+    h->dy[l] = b.v[1] - a.v[1];
+    h->dz[l] = b.v[2] - a.v[2];
+    h->e[l] = (h->dx[l] * h->dx[l]) + (h->dy[l] * h->dy[l]) + (h->dz[l] * h->dz[l]);
+    h->inv_e[l] = (h->e[l] > FW_R(0.0)) ? (FW_R(1.0) / h->e[l]) : FW_R(0.0);
+    h->r[l] = r;
 }
 
+/* The active human capsules into lanes 0..n_active-1 (in capsule order), the other lanes a
+ * zero capsule at the origin (computed in a pair's second lane, never read back). */
 static fw_status_t pack_human(const safety_capsule_t human[SAFETY_NUM_HUMAN_CAPSULES], query_soa_t *h)
 {
     fw_status_t st = FW_OK;
-    h->n_active = 0u;
-    for (uint32_t c = 0u; c < QUERY_LANES; c++) {
-        const bool real = (c < SAFETY_NUM_HUMAN_CAPSULES) && human[c].active;
-        const fw_vec3_t a = real ? human[c].a : fw_v3_zero();
-        const fw_vec3_t b = real ? human[c].b : fw_v3_zero();
-        h->ax[c] = a.v[0];
-        h->ay[c] = a.v[1];
-        h->az[c] = a.v[2];
-        h->dx[c] = b.v[0] - a.v[0];
-        h->dy[c] = b.v[1] - a.v[1];
-        h->dz[c] = b.v[2] - a.v[2];
-        h->r[c] = real ? human[c].radius : FW_R(0.0);
-        h->active[c] = real;
-        h->inv_e[c] = FW_R(0.0);
-        if (real) {
+    uint32_t n = 0u;
+    for (uint32_t c = 0u; c < SAFETY_NUM_HUMAN_CAPSULES; c++) {
+        if (human[c].active) {
             const fw_status_t cs = capsule_check(&human[c], human[c].radius);
             st = (st == FW_OK) ? cs : st;
             if (cs == FW_OK) {
-                h->inv_e[c] = inv_len2(h->dx[c], h->dy[c], h->dz[c]);
+                lane_set(h, n, human[c].a, human[c].b, human[c].radius);
+            } else {
+                lane_set(h, n, fw_v3_zero(), fw_v3_zero(), FW_R(0.0));
             }
-            h->n_active++;
+            h->cap[n] = (uint8_t)c;
+            n++;
         }
+    }
+    h->n_active = n;
+    h->n_pairs = (n + 1u) / 2u;
+    for (uint32_t l = n; l < QUERY_LANES; l++) {
+        lane_set(h, l, fw_v3_zero(), fw_v3_zero(), FW_R(0.0));
+        h->cap[l] = 0u;
     }
     return st;
 }
@@ -207,40 +280,44 @@ static query_proxy_t pack_proxy(const safety_capsule_t *rk, fw_real radius)
     p.dx = rk->b.v[0] - rk->a.v[0];
     p.dy = rk->b.v[1] - rk->a.v[1];
     p.dz = rk->b.v[2] - rk->a.v[2];
-    p.inv_a = inv_len2(p.dx, p.dy, p.dz);
+    p.a = (p.dx * p.dx) + (p.dy * p.dy) + (p.dz * p.dz);
+    p.inv_a = (p.a > FW_R(0.0)) ? (FW_R(1.0) / p.a) : FW_R(0.0);
     p.r = radius;
     return p;
 }
 
-/* Signed surface distance of proxy p to every human lane (step 2 of the header) [m]. */
+/* Signed surface distance of proxy p to human lane c (step 2 of the header) [m]. */
+static fw_real dist_lane(const query_proxy_t *p, const query_soa_t *h, uint32_t c)
+{
+    const fw_real wx = p->ax - h->ax[c];
+    const fw_real wy = p->ay - h->ay[c];
+    const fw_real wz = p->az - h->az[c];
+    const fw_real ex = h->dx[c];
+    const fw_real ey = h->dy[c];
+    const fw_real ez = h->dz[c];
+    const fw_real b = (p->dx * ex) + (p->dy * ey) + (p->dz * ez);
+    const fw_real cw = (p->dx * wx) + (p->dy * wy) + (p->dz * wz);
+    const fw_real f = (ex * wx) + (ey * wy) + (ez * wz);
+    /* line-line stationary point s = (b f - c e) / (a e - b^2) (a e - b^2 = |d1 x d2|^2) */
+    const fw_real s_num = (b * f) - (cw * h->e[c]);
+    const fw_real nn = (p->a * h->e[c]) - (b * b);
+    const fw_real s0 = fw_clamp(s_num / fw_max(nn, QUERY_NN_MIN), FW_R(0.0), FW_R(1.0));
+    const fw_real t = fw_clamp((f + (s0 * b)) * h->inv_e[c], FW_R(0.0), FW_R(1.0));
+    const fw_real s = fw_clamp(((t * b) - cw) * p->inv_a, FW_R(0.0), FW_R(1.0));
+    const fw_real vx = (wx + (s * p->dx)) - (t * ex);
+    const fw_real vy = (wy + (s * p->dy)) - (t * ey);
+    const fw_real vz = (wz + (s * p->dz)) - (t * ez);
+    return (fw_sqrt((vx * vx) + (vy * vy) + (vz * vz)) - p->r) - h->r[c];
+}
+
+/* Distances of proxy p to the active lanes, two lanes at a time (one SSE2 operation on the
+ * host): d[0..2 n_pairs - 1]. */
 static void dist_lanes(const query_proxy_t *p, const query_soa_t *h, fw_real d[QUERY_LANES])
 {
-    for (uint32_t c = 0u; c < QUERY_LANES; c++) {
-        const fw_real wx = p->ax - h->ax[c];
-        const fw_real wy = p->ay - h->ay[c];
-        const fw_real wz = p->az - h->az[c];
-        const fw_real ex = h->dx[c];
-        const fw_real ey = h->dy[c];
-        const fw_real ez = h->dz[c];
-        const fw_real b = (p->dx * ex) + (p->dy * ey) + (p->dz * ez);
-        const fw_real cw = (p->dx * wx) + (p->dy * wy) + (p->dz * wz);
-        const fw_real f = (ex * wx) + (ey * wy) + (ez * wz);
-        /* n = d1 x d2, u = d2 x n, s_line = -(w . u) / |n|^2 */
-        const fw_real nx = (p->dy * ez) - (p->dz * ey);
-        const fw_real ny = (p->dz * ex) - (p->dx * ez);
-        const fw_real nz = (p->dx * ey) - (p->dy * ex);
-        const fw_real nn = (nx * nx) + (ny * ny) + (nz * nz);
-        const fw_real ux = (ey * nz) - (ez * ny);
-        const fw_real uy = (ez * nx) - (ex * nz);
-        const fw_real uz = (ex * ny) - (ey * nx);
-        const fw_real s_num = -((wx * ux) + (wy * uy) + (wz * uz));
-        const fw_real s0 = fw_clamp(s_num / fw_max(nn, QUERY_NN_MIN), FW_R(0.0), FW_R(1.0));
-        const fw_real t = fw_clamp((f + (s0 * b)) * h->inv_e[c], FW_R(0.0), FW_R(1.0));
-        const fw_real s = fw_clamp(((t * b) - cw) * p->inv_a, FW_R(0.0), FW_R(1.0));
-        const fw_real vx = (wx + (s * p->dx)) - (t * ex);
-        const fw_real vy = (wy + (s * p->dy)) - (t * ey);
-        const fw_real vz = (wz + (s * p->dz)) - (t * ez);
-        d[c] = (fw_sqrt((vx * vx) + (vy * vy) + (vz * vz)) - p->r) - h->r[c];
+    for (uint32_t k = 0u; k < h->n_pairs; k++) {
+        for (uint32_t l = 0u; l < 2u; l++) {
+            d[(2u * k) + l] = dist_lane(p, h, (2u * k) + l);
+        }
     }
 }
 
@@ -293,7 +370,7 @@ static fw_real smin_global(const smin_acc_t grp[SAFETY_NUM_GROUPS], fw_real tau,
         if (grp[g].n > 0u) {
             const fw_real z = (grp[g].m - m) * inv_tau;
             if (z <= QUERY_SMIN_K) {
-                sum += (z > FW_R(0.0)) ? (grp[g].sum * fw_exp(-z)) : grp[g].sum;
+                sum += (z > FW_R(0.0)) ? (grp[g].sum * exp_neg(z)) : grp[g].sum;
             }
         }
     }
@@ -350,11 +427,9 @@ fw_status_t safety_dist_query(const safety_dist_cfg_t *cfg, const safety_robot_c
         const query_proxy_t p = pack_proxy(rk, radius);
         fw_real d[QUERY_LANES];
         dist_lanes(&p, &h, d);
-        for (uint32_t c = 0u; c < SAFETY_NUM_HUMAN_CAPSULES; c++) {
-            if (!h.active[c]) {
-                continue;
-            }
-            const fw_real x = d[c];
+        for (uint32_t l = 0u; l < h.n_active; l++) {
+            const uint32_t c = h.cap[l];
+            const fw_real x = d[l];
             bad += x - x;
             if ((grp[g].n == 0u) || (x < win_d[g])) {
                 win_d[g] = x;
