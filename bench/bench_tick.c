@@ -259,6 +259,23 @@ static int cmd_smoke(void)
     const uint64_t m = gather(R.full, R.ticks, tmp, false);
     const bench_stats_t s = bench_stats(tmp, m);
     check(m == R.ticks && s.median > 0.0 && s.median < 1e6, "full-tick times are measured (0 < median < 1 ms)");
+    /* the adversarial set: the frames are accepted (no fault), every tick runs */
+    bench_run_t A;
+    memset(&A, 0, sizeof A);
+    A.episodes = 1;
+    A.ticks = BENCH_EPISODE_TICKS;
+    A.full = full;
+    A.self = self;
+    A.replay = replay;
+    for (int s = 0; s < ST_N; s++) {
+        A.stage[s] = st[s];
+    }
+    bench_adversarial = true;
+    const bool adv_ok = bench_run_full(&A, 42u, 0u);
+    bench_adversarial = false;
+    check(adv_ok && A.bad_status == 0u && A.mode_hist[SAFETY_MODE_FAULT] == 0u &&
+              A.mode_hist[SAFETY_MODE_HOLD] == A.ticks,
+          "an adversarial episode (person wrapped around the arm): every frame accepted, HOLD throughout");
     printf("bench-smoke: %d passed, %d failed\n", g_pass, g_fail);
     return g_fail == 0 ? 0 : 1;
 }
@@ -278,7 +295,9 @@ int main(int argc, char **argv)
     const char *cmd = (argc > 1) ? argv[1] : "";
     const char *adv = getenv("BENCH_ADV");
     bench_adversarial = (adv != NULL) && (strcmp(adv, "1") == 0);
-    printf("adversarial=%d\n", bench_adversarial ? 1 : 0);
+    if (strcmp(cmd, "smoke") != 0) {
+        printf("adversarial=%d\n", bench_adversarial ? 1 : 0);
+    }
     if (strcmp(cmd, "time") == 0) {
         return cmd_time(arg_u64(argc > 2 ? argv[2] : NULL, 1000000u), arg_u64(argc > 3 ? argv[3] : NULL, 1u));
     }

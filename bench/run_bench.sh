@@ -4,9 +4,12 @@
 # (bench/report.py). Nothing here is a pass/fail check: the targets are reported.
 #
 #   1. host tick:  bench_tick time $BENCH_TICKS        (full tick + stages, pinned to one CPU)
+#      1b. the same with BENCH_ADV=1 (the adversarial set of issue 15), $BENCH_ADV_TICKS ticks
 #   2. Eigen:      bench_eigen run $BENCH_EIGEN_CALLS  (firmware vs Eigen reference, same inputs)
+#      2b. bench_query run: capsule distance against FCL, the query on S4-like / adversarial scenes
 #   3. callgrind:  bench_tick callgrind E M under valgrind (one profile dump per measured tick)
-#   4. target:     the Cortex-M helper's instruction count under QEMU, if it exists
+#      3b. the same on the adversarial set
+#   4. target:     the Cortex-M helper's instruction count under QEMU (and of fw-qemu-adv.elf)
 #   5. hostsim:    the host-in-the-loop lockstep real-time factor (hostsim's bench entry, or
 #                  hostsim --lockstep with fw_host as the commander: bench/hostsim_lockstep.sh)
 # Environment (set by mk/bench.mk): BUILD MAKE BENCH_TICKS BENCH_CG_EPISODES BENCH_CG_MEASURE
@@ -22,6 +25,9 @@ CG_E=${BENCH_CG_EPISODES:-20}
 CG_M=${BENCH_CG_MEASURE:-60}
 EIGEN_CALLS=${BENCH_EIGEN_CALLS:-200000}
 TARGET_TICKS=${BENCH_TARGET_TICKS:-20}
+ADV_TICKS=${BENCH_ADV_TICKS:-$(( TICKS / 5 ))}   # adversarial host ticks (default a fifth of TICKS)
+CG_ADV_E=${BENCH_CG_ADV_EPISODES:-$(( (CG_E + 1) / 2 ))}
+QUERY_REPS=${BENCH_QUERY_REPS:-200}
 SEED=${BENCH_SEED:-1}
 OUT=${BENCH_OUT:-bench/results.md}
 mkdir -p "$DIR"
@@ -57,7 +63,9 @@ first_line() { "$@" 2>&1 | head -n 1; }
   kv bench_cflags "${BENCH_CFLAGS:-}"
   kv bench_cxxflags "${BENCH_CXXFLAGS:-}"
   kv bench_ticks "$TICKS"
+  kv adv_ticks "$ADV_TICKS"
   kv cg_episodes "$CG_E"
+  kv cg_adv_episodes "$CG_ADV_E"
 } > "$DIR/machine.txt"
 
 # ---- 1. host full tick and stages -----------------------------------------------------------
@@ -67,12 +75,26 @@ if ! "$DIR/bench_tick" time "$TICKS" "$SEED" > "$DIR/time.txt" 2> "$DIR/time.err
 fi
 grep -E '^(full|stage\.sum)\.median=' "$DIR/time.txt" | sed 's/^/   /'
 
+# ---- 1b. the same on the adversarial set (issue 15): a person wrapped around the arm ----------
+echo "== bench 1b: host tick timing on the adversarial set, $ADV_TICKS ticks (BENCH_ADV=1)"
+if ! BENCH_ADV=1 "$DIR/bench_tick" time "$ADV_TICKS" "$SEED" > "$DIR/time_adv.txt" 2> "$DIR/time_adv.err"; then
+  echo "bench: bench_tick time (adversarial) failed:"; cat "$DIR/time_adv.err"; exit 1
+fi
+grep -E '^(full|filtered)\.(median|p999)=' "$DIR/time_adv.txt" | sed 's/^/   /'
+
 # ---- 2. firmware against the Eigen reference ------------------------------------------------
 echo "== bench 2/5: firmware FK/J/SVD/DLS/null space against Eigen, $EIGEN_CALLS calls each"
 if ! "$DIR/bench_eigen" run "$EIGEN_CALLS" "$SEED" > "$DIR/eigen.txt" 2> "$DIR/eigen.err"; then
   echo "bench: bench_eigen run failed:"; cat "$DIR/eigen.err"; exit 1
 fi
 grep -E 'ratio_median|max_abs_diff' "$DIR/eigen.txt" | sed 's/^/   /'
+
+# ---- 2b. the capsule distance against FCL, the query on S4-like and adversarial scenes --------
+echo "== bench 2b: capsule-capsule distance against FCL, the query alone"
+if ! "$DIR/bench_query" run "$QUERY_REPS" "$SEED" > "$DIR/query.txt" 2> "$DIR/query.err"; then
+  echo "bench: bench_query run failed:"; cat "$DIR/query.err"; exit 1
+fi
+grep -E '^pair_.*median|max_abs_diff' "$DIR/query.txt" | sed 's/^/   /'
 
 # ---- 3. instruction counts per tick under callgrind -----------------------------------------
 echo "== bench 3/5: callgrind, $CG_E episodes, ~$CG_M measured ticks each"
@@ -86,6 +108,16 @@ else
 fi
 python3 bench/cgparse.py "$DIR/callgrind.out" "$DIR/cg_ticks.txt" "$DIR/cg_parsed.json" || true
 rm -f "$DIR/callgrind.out" # tens of MB; cg_parsed.json keeps what the report uses
+echo "== bench 3b: callgrind on the adversarial set, $CG_ADV_E episodes"
+if BENCH_ADV=1 valgrind --tool=callgrind --callgrind-out-file="$DIR/callgrind_adv.out" --collect-atstart=no \
+     --toggle-collect=bench_tick_measured --dump-instr=no --combine-dumps=yes \
+     "$DIR/bench_tick" callgrind "$CG_ADV_E" "$CG_M" "$SEED" > "$DIR/cg_adv_ticks.txt" 2> "$DIR/cg_adv.log"; then
+  kv status ok > "$DIR/cg_adv_status.txt"
+else
+  { kv status failed; kv reason "valgrind exit status $? ($(tail -n 1 "$DIR/cg_adv.log"))"; } > "$DIR/cg_adv_status.txt"
+fi
+python3 bench/cgparse.py "$DIR/callgrind_adv.out" "$DIR/cg_adv_ticks.txt" "$DIR/cg_adv_parsed.json" || true
+rm -f "$DIR/callgrind_adv.out"
 
 # ---- 4. target instructions per tick under emulation ----------------------------------------
 # The Cortex-M helper's entry points, in order of preference: a `target-insns` make target; or
@@ -131,6 +163,21 @@ if [[ -f "$DIR/target_raw.txt" ]]; then
   [[ -n "$line" ]] && kv summary "$line" >> "$tgt"
 fi
 sed 's/^/   /' "$tgt"
+# the adversarial image (mk/bench.mk: bench/cm_tick_adv.c in place of cm_tick.c)
+tga="$DIR/target_adv.txt"
+: > "$tga"; rm -f "$DIR/target_adv_raw.txt"
+adv_elf="$BUILD/target/fw-qemu-adv.elf"
+if ! "$MAKE" --no-print-directory BUILD="$BUILD" "$adv_elf" > "$DIR/target_adv_build.txt" 2>&1; then
+  kv status failed >> "$tga"; kv reason "the adversarial target build failed: $(grep -m1 -E 'error|Error' "$DIR/target_adv_build.txt" | cut -c1-200)" >> "$tga"
+elif scripts/target_insn_count.py "$adv_elf" --ticks "$TARGET_TICKS" > "$DIR/target_adv_raw.txt" 2>&1; then
+  kv status measured >> "$tga"; kv method "scripts/target_insn_count.py $adv_elf --ticks $TARGET_TICKS" >> "$tga"
+  kv body full_tick >> "$tga"
+  line=$(grep -E 'instructions per tick' "$DIR/target_adv_raw.txt" | tail -n 1)
+  [[ -n "$line" ]] && kv summary "$line" >> "$tga"
+else
+  kv status failed >> "$tga"; kv reason "scripts/target_insn_count.py failed: $(tail -n 1 "$DIR/target_adv_raw.txt")" >> "$tga"
+fi
+sed 's/^/   /' "$tga"
 
 # ---- 5. host-in-the-loop lockstep real-time factor ------------------------------------------
 # In order of preference: hostsim's own bench entry (a `hostsim-bench` make target, or an

@@ -25,6 +25,7 @@ BENCH_CXXFLAGS  := -std=c++17 -O2 -g -ffp-contract=off -fno-math-errno -DNDEBUG 
                    $(FW_INC) -isystem /usr/include/eigen3
 BENCH_TICK_BIN  := $(BENCH_BUILD)/bench_tick
 BENCH_EIGEN_BIN := $(BENCH_BUILD)/bench_eigen
+BENCH_QUERY_BIN := $(BENCH_BUILD)/bench_query
 BENCH_COMMON_OBJS := $(BENCH_BUILD)/obj/bench_episode.o $(BENCH_BUILD)/obj/bench_hal.o $(BENCH_BUILD)/obj/bench_util.o \
                      $(BENCH_BUILD)/obj/bench_adv.o
 
@@ -46,11 +47,17 @@ $(BENCH_EIGEN_BIN): $(BENCH_BUILD)/obj/bench_eigen.o $(BENCH_BUILD)/obj/bench_ut
 	@echo "  LD  [bench] $@"
 	$(Q)$(CXX) $^ -lm -o $@
 
+# The query against FCL (issue 15): Debian's libfcl-dev (header-only use of Eigen, links libfcl).
+$(BENCH_QUERY_BIN): $(BENCH_BUILD)/obj/bench_query.o $(BENCH_BUILD)/obj/bench_util.o $(BENCH_BUILD)/obj/bench_adv.o \
+                    $(BUILD)/host/libfw.a
+	@echo "  LD  [bench] $@"
+	$(Q)$(CXX) $^ -lfcl -lccd -lm -o $@
+
 -include $(wildcard $(BENCH_BUILD)/obj/*.d)
 
 .PHONY: bench
 bench: check-deps
-	@$(MAKE) --no-print-directory -j$(JOBS) $(BENCH_TICK_BIN) $(BENCH_EIGEN_BIN)
+	@$(MAKE) --no-print-directory -j$(JOBS) $(BENCH_TICK_BIN) $(BENCH_EIGEN_BIN) $(BENCH_QUERY_BIN)
 	@BUILD='$(BUILD)' MAKE='$(MAKE)' BENCH_TICKS='$(BENCH_TICKS)' BENCH_CG_EPISODES='$(BENCH_CG_EPISODES)' \
 	  BENCH_CG_MEASURE='$(BENCH_CG_MEASURE)' BENCH_OUT='$(BENCH_OUT)' BENCH_SEED='$(BENCH_SEED)' CC='$(CC)' CXX='$(CXX)' \
 	  FW_CFLAGS='$(FW_CFLAGS)' BENCH_CFLAGS='$(BENCH_CFLAGS)' BENCH_CXXFLAGS='$(BENCH_CXXFLAGS)' \
@@ -60,6 +67,25 @@ bench: check-deps
 # only when every module the drivers link is built (a narrowed FW_MODULES leaves them out).
 BENCH_MODULES := core kin ik traj safety ctrl sim
 ifeq ($(filter-out $(FW_MODULES),$(BENCH_MODULES)),)
-HOST_EXTRA += $(BENCH_TICK_BIN) $(BENCH_EIGEN_BIN)
+HOST_EXTRA += $(BENCH_TICK_BIN) $(BENCH_EIGEN_BIN) $(BENCH_QUERY_BIN)
 EXTRA_TEST_SCRIPTS += bench/smoke.sh
 endif
+
+# ---- the adversarial target image (issue 15): the Cortex-M7 qemu build with bench/cm_tick_adv.c
+# (a person wrapped around the arm, a frame every tick) in place of cm_tick.c, for the target's
+# instruction count of the worst case. The port objects are those of mk/target.mk (its
+# pattern rules; that file is read after this one, so paths are spelled out here).
+BENCH_ADV_ELF     := $(BUILD)/target/fw-qemu-adv.elf
+BENCH_ADV_CM_OBJS := $(patsubst firmware/port/cortex-m/%.c,$(BUILD)/target/port-qemu/%.o,\
+                     $(filter-out firmware/port/cortex-m/cm_tick.c,$(sort $(wildcard firmware/port/cortex-m/*.c))))
+BENCH_ADV_TGT_OBJS := $(BUILD)/target/bench/cm_tick_adv.o $(BUILD)/target/bench/bench_adv.o
+
+$(BUILD)/target/bench/%.o: bench/%.c
+	@mkdir -p $(@D)
+	@echo "  CC  [target-bench] $<"
+	$(Q)$(ARM_CC) $(TARGET_CFLAGS) -Ifirmware/port/cortex-m -Ibench -c $< -o $@
+
+$(BENCH_ADV_ELF): $(BENCH_ADV_CM_OBJS) $(BENCH_ADV_TGT_OBJS) $(BUILD)/target/libfw.a
+	@echo "  LD  [target-qemu] $@"
+	$(Q)$(ARM_CC) $(TARGET_LDFLAGS) $(BENCH_ADV_CM_OBJS) $(BENCH_ADV_TGT_OBJS) $(BUILD)/target/libfw.a \
+	  $(TARGET_FW_LIBS) -o $@

@@ -22,6 +22,7 @@ PACKAGES=(
   cppcheck                              # make lint
   qemu-system-arm                       # golden vectors on an emulated Cortex-M7 (MPS2-AN500)
   valgrind                              # make bench: instruction counts per tick (callgrind)
+  libfcl-dev                            # make bench: the capsule distance against FCL (issue 15)
 )
 
 missing=()

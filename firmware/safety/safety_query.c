@@ -286,37 +286,47 @@ static query_proxy_t pack_proxy(const safety_capsule_t *rk, fw_real radius)
     return p;
 }
 
-/* Signed surface distance of proxy p to human lane c (step 2 of the header) [m]. */
-static fw_real dist_lane(const query_proxy_t *p, const query_soa_t *h, uint32_t c)
-{
-    const fw_real wx = p->ax - h->ax[c];
-    const fw_real wy = p->ay - h->ay[c];
-    const fw_real wz = p->az - h->az[c];
-    const fw_real ex = h->dx[c];
-    const fw_real ey = h->dy[c];
-    const fw_real ez = h->dz[c];
-    const fw_real b = (p->dx * ex) + (p->dy * ey) + (p->dz * ez);
-    const fw_real cw = (p->dx * wx) + (p->dy * wy) + (p->dz * wz);
-    const fw_real f = (ex * wx) + (ey * wy) + (ez * wz);
-    /* line-line stationary point s = (b f - c e) / (a e - b^2) (a e - b^2 = |d1 x d2|^2) */
-    const fw_real s_num = (b * f) - (cw * h->e[c]);
-    const fw_real nn = (p->a * h->e[c]) - (b * b);
-    const fw_real s0 = fw_clamp(s_num / fw_max(nn, QUERY_NN_MIN), FW_R(0.0), FW_R(1.0));
-    const fw_real t = fw_clamp((f + (s0 * b)) * h->inv_e[c], FW_R(0.0), FW_R(1.0));
-    const fw_real s = fw_clamp(((t * b) - cw) * p->inv_a, FW_R(0.0), FW_R(1.0));
-    const fw_real vx = (wx + (s * p->dx)) - (t * ex);
-    const fw_real vy = (wy + (s * p->dy)) - (t * ey);
-    const fw_real vz = (wz + (s * p->dz)) - (t * ez);
-    return (fw_sqrt((vx * vx) + (vy * vy) + (vz * vz)) - p->r) - h->r[c];
-}
+/* x clamped to [0, 1] as max then min: (x > 0 ? x : 0) and (y < 1 ? y : 1) are exactly the
+ * x86 MAXSD/MINSD (and MAXPD/MINPD) operations, one instruction each; the same value as
+ * fw_clamp(x, 0, 1) for every non-NaN x (-0 becomes +0, which no product below can tell). */
+static fw_real clamp01(fw_real x) { return fw_min(fw_max(x, FW_R(0.0)), FW_R(1.0)); }
 
-/* Distances of proxy p to the active lanes, two lanes at a time (one SSE2 operation on the
- * host): d[0..2 n_pairs - 1]. */
-static void dist_lanes(const query_proxy_t *p, const query_soa_t *h, fw_real d[QUERY_LANES])
+/* Distances of proxy p to the active lanes (step 2 of the header) [m], d[0..2 n_pairs - 1]: two
+ * lanes per iteration (one SSE2 operation on the host). The proxy's values are copied into
+ * locals first so that the stores to d cannot make the compiler reload them. */
+static void dist_lanes(const query_proxy_t *prox, const query_soa_t *h, fw_real d[QUERY_LANES])
 {
+    const fw_real ax = prox->ax;
+    const fw_real ay = prox->ay;
+    const fw_real az = prox->az;
+    const fw_real dx = prox->dx;
+    const fw_real dy = prox->dy;
+    const fw_real dz = prox->dz;
+    const fw_real a = prox->a;
+    const fw_real inv_a = prox->inv_a;
+    const fw_real r1 = prox->r;
     for (uint32_t k = 0u; k < h->n_pairs; k++) {
         for (uint32_t l = 0u; l < 2u; l++) {
-            d[(2u * k) + l] = dist_lane(p, h, (2u * k) + l);
+            const uint32_t c = (2u * k) + l;
+            const fw_real wx = ax - h->ax[c];
+            const fw_real wy = ay - h->ay[c];
+            const fw_real wz = az - h->az[c];
+            const fw_real ex = h->dx[c];
+            const fw_real ey = h->dy[c];
+            const fw_real ez = h->dz[c];
+            const fw_real b = (dx * ex) + (dy * ey) + (dz * ez);
+            const fw_real cw = (dx * wx) + (dy * wy) + (dz * wz);
+            const fw_real f = (ex * wx) + (ey * wy) + (ez * wz);
+            /* line-line stationary point s = (b f - c e) / (a e - b^2), a e - b^2 = |d1 x d2|^2 */
+            const fw_real s_num = (b * f) - (cw * h->e[c]);
+            const fw_real nn = (a * h->e[c]) - (b * b);
+            const fw_real s0 = clamp01(s_num / fw_max(nn, QUERY_NN_MIN));
+            const fw_real t = clamp01((f + (s0 * b)) * h->inv_e[c]);
+            const fw_real s = clamp01(((t * b) - cw) * inv_a);
+            const fw_real vx = (wx + (s * dx)) - (t * ex);
+            const fw_real vy = (wy + (s * dy)) - (t * ey);
+            const fw_real vz = (wz + (s * dz)) - (t * ez);
+            d[c] = (fw_sqrt((vx * vx) + (vy * vy) + (vz * vz)) - r1) - h->r[c];
         }
     }
 }
