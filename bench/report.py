@@ -10,181 +10,213 @@ import json
 import os
 import sys
 
-from report_sections import (section_eigen, section_host, section_hostsim, section_insn,
-                             section_machine, section_target)
+from report_sections import (section_before_after, section_eigen, section_host, section_hostsim, section_insn,
+                             section_machine, section_query, section_target)
 from report_util import TARGETS, Doc, child_cost, read_kv, us, verdict
 
 
-def summary_rows(host, eig, ins, tgt, hs):
+def factor(x, t, higher_better=False):
+    """' (N.Nx the target)' for a miss, '' for a met target."""
+    if x is None:
+        return ""
+    ok = (x >= t) if higher_better else (x <= t)
+    return "" if ok else f" ({(t / x if higher_better else x / t):.2f}x the target)"
+
+
+def summary_rows(host, adv, eig, ins, ins_adv, tgt, q, hs):
     rows = []
     if host:
-        rows.append(["host full tick median <= 5 us", f"{us(host['median'])} us",
-                     verdict(host["median"] <= TARGETS["median_ns"]) +
-                     ("" if host["median"] <= TARGETS["median_ns"] else f" ({host['median'] / TARGETS['median_ns']:.1f}x the target)")])
-        rows.append(["host full tick max <= 25 us", f"{us(host['max'])} us (p99.9 {us(host['p999'])} us)",
-                     verdict(host["max"] <= TARGETS["max_ns"]) +
-                     ("" if host["max"] <= TARGETS["max_ns"] else f" ({host['max'] / TARGETS['max_ns']:.1f}x the target)")])
+        worst = max(host["median"], adv["median"]) if adv else host["median"]
+        rows.append(["host full tick median <= 5 us",
+                     f"{us(host['median'])} us (S4); {us(adv['median']) if adv else 'n/a'} us (adversarial set)",
+                     verdict(worst <= TARGETS["median_ns"]) + factor(worst, TARGETS["median_ns"])])
+        fw = max(host["fp999"], adv["fp999"]) if adv else host["fp999"]
+        rows.append(["per-tick min-of-two p99.9 <= 10 us",
+                     f"{us(host['fp999'])} us (S4); {us(adv['fp999']) if adv else 'n/a'} us (adversarial); raw p99.9 "
+                     f"{us(host['p999'])} us, raw max {us(host['max'])} us (S4)",
+                     verdict(fw <= TARGETS["p999_ns"]) + factor(fw, TARGETS["p999_ns"])])
     else:
         rows.append(["host full tick", "not measured", ""])
     if eig:
-        rows.append([">= 1.5x faster than the Eigen reference", f"{eig['r3']:.2f}x (3x7, S4's task); {eig['r6']:.2f}x (6x7)",
+        rows.append([">= 1.5x the Eigen reference (3x7 and 6x7)", f"{eig['r3']:.2f}x (3x7, S4's task); {eig['r6']:.2f}x (6x7)",
                      verdict(eig["r3"] >= TARGETS["eigen_ratio"]) + " (3x7), " + verdict(eig["r6"] >= TARGETS["eigen_ratio"]) + " (6x7)"])
     else:
-        rows.append([">= 1.5x faster than the Eigen reference", "not measured", ""])
+        rows.append([">= 1.5x the Eigen reference", "not measured", ""])
+    if q:
+        r = q["ratio"]
+        lo = min(v for v in r.values() if v is not None)
+        rows.append([">= 8x faster than FCL's capsule-capsule distance (both solvers)",
+                     f"{r['libccd']:.2f}x (GST_LIBCCD), {r['indep']:.2f}x (GST_INDEP): {q['pair_ns']:.1f} ns per pair in "
+                     f"the query vs {q['fcl_ns']['libccd']:.1f} / {q['fcl_ns']['indep']:.1f} ns (section 2b)",
+                     verdict(lo >= TARGETS["fcl_ratio"]) + factor(lo, TARGETS["fcl_ratio"], True)])
+    else:
+        rows.append([">= 8x faster than FCL", "not measured", ""])
+    if tgt:
+        rows.append(["target build <= 75,000 instructions per tick, worst case included",
+                     f"{tgt['n']} max ({tgt['reg_max']} regular, {tgt['adv_max']} adversarial; tick 0 with the "
+                     f"initialisation: {tgt['t0']}); {tgt['n'] / TARGETS['target_mhz']:.1f} us at 480 MHz, CPI 1 "
+                     "(estimate; section 4)",
+                     verdict(tgt["n"] <= TARGETS["target_insns"] and tgt["adv"]) +
+                     ("" if tgt["adv"] else " (adversarial image not measured)") + factor(tgt["n"], TARGETS["target_insns"])])
+    else:
+        rows.append(["target build <= 75,000 instructions per tick", "not measured (section 4)", "not measured"])
     if ins:
-        rows.append(["instructions per tick max/min <= 1.2", f"{ins['ratio']:.3f} ({ins['min']} .. {ins['max']}, median {ins['median']:.0f})",
-                     verdict(ins["ratio"] <= TARGETS["insn_ratio"])])
+        both = ins["totals"] + (ins_adv["totals"] if ins_adv else [])
+        st = ins["steady"] + (ins_adv["steady"] if ins_adv else [])
+        ratio = max(both) / min(both)
+        ratio_t = (tgt["n"] / tgt["min"]) if tgt else None
+        rows.append(["instructions per tick max/min <= 1.2, adversarial set included",
+                     f"{ratio:.3f} host callgrind over both sets ({min(both)} .. {max(both)}; "
+                     f"{max(st) / min(st):.3f} without the start ticks)" +
+                     (f"; target {ratio_t:.3f} over both images" if ratio_t else ""),
+                     verdict(ratio <= TARGETS["insn_ratio"] and (ratio_t is None or ratio_t <= TARGETS["insn_ratio"]))])
     else:
         rows.append(["instructions per tick max/min <= 1.2", "not measured", ""])
-    if tgt and tgt.get("full"):
-        ok = tgt["n"] <= TARGETS["target_insns"]
-        rows.append(["target build <= 150,000 instructions per tick",
-                     f"{tgt['n']} max, {tgt['min']} min (tick 0 with the start: {tgt['t0']}; section 4)",
-                     verdict(ok) + ("" if ok else f" ({tgt['n'] / TARGETS['target_insns']:.2f}x the target)")])
-    elif tgt:
-        rows.append(["target build <= 150,000 instructions per tick",
-                     f"not measured for the full tick (target body is FK + Jacobian only: {tgt['n']})", "not measured"])
-    else:
-        rows.append(["target build <= 150,000 instructions per tick", "not measured (section 4)", "not measured"])
-    rows.append(["lockstep host-in-the-loop real-time factor (reported, no target)",
-                 f"{hs.get('rtf')} (S4, section 5)" if hs.get("status") == "measured" else "not measured (section 5)",
-                 "reported"])
+    rtf = hs.get("rtf") if hs.get("status") == "measured" else None
+    rows.append(["lockstep host-in-the-loop real-time factor >= 10 (reported)",
+                 f"{rtf} (S4, section 5)" if rtf else "not measured (section 5)",
+                 (verdict(float(rtf) >= TARGETS["rtf"]) + factor(float(rtf), TARGETS["rtf"], True)) if rtf else "not measured"])
     return rows
 
 
-def misses(doc, host, eig, ins, tgt=None):
+def misses(doc, host, adv, eig, ins, tgt, q, hs):
     doc("## Where a target is missed, and why")
     doc()
     any_miss = False
-    if host and host["median"] > TARGETS["median_ns"]:
+    cg = ins["cg"] if ins else None
+    med = ins["median"] if ins else None
+    if host and (host["median"] > TARGETS["median_ns"] or (adv and adv["median"] > TARGETS["median_ns"])):
         any_miss = True
         sm = host["stage_medians"]
         full = host["full_nostart_median"]
-        top = max(sm, key=lambda k: sm[k] or 0)
-        txt = (f"- **Host median {us(host['median'])} us vs 5 us ({host['median'] / TARGETS['median_ns']:.1f}x).** "
-               f"The {top} stage dominates: {us(sm[top])} us of the {us(full)} us median "
-               f"({100.0 * sm[top] / full:.0f} %); kin {us(sm['kin'])}, task {us(sm['task'])}, ik {us(sm['ik'])} us.")
-        if ins:
-            cg = ins["cg"]
-            med = ins["median"]
-            q, _ = child_cost(cg, "safety_step", "safety_dist_query")
-            cc, ncc = child_cost(cg, "safety_dist_query", "safety_dist_capsule_capsule")
-            sc, nsc = child_cost(cg, "safety_dist_capsule_capsule", "safety_segment_closest")
-            fin = sum(v for f, v in cg["excl"] if f.startswith("fw_all_finite"))
-            n_fin = child_cost(cg, "safety_dist_capsule_capsule", "fw_all_finite")[1] + \
-                child_cost(cg, "safety_segment_closest", "fw_all_finite")[1]
-            ex = sum(v for f, v in cg["excl"] if f.startswith(("exp", "__ieee754_exp", "__exp")))
-            sf, nsf = child_cost(cg, "safety_step", "kin_fk")
-            txt += (f" In instructions: `safety_dist_query` is {q:.0f} per tick ({100.0 * q / med:.0f} % of the median "
-                    f"tick): {ncc:.0f} proxy-capsule pairs per tick (every proxy against every human volume, §4.2.7), "
-                    f"each `safety_dist_capsule_capsule` about {cc / max(ncc, 1):.0f} instructions, of which "
-                    f"`safety_segment_closest` {sc / max(nsc, 1):.0f} (five candidate point pairs and the finiteness "
-                    f"checks of all four end points). `fw_all_finite` (the out-of-line loop behind every inline `fw_v3_isfinite`; "
-                    f"{n_fin:.0f} calls per tick from the pair loop alone, about {fin / max(n_fin, 1):.0f} instructions "
-                    f"per 3-vector) costs {fin:.0f} instructions per tick ({100.0 * fin / med:.0f} %) on its own, and the smooth "
-                    f"minimum's `exp` (two per pair: the global and the group sums) about {ex:.0f} "
-                    f"({100.0 * ex / med:.0f} %). `safety_step` also runs its own `kin_fk` on the measured q "
-                    f"({sf:.0f} instructions, by design: the safety path uses the measured, the controller the "
-                    "reference configuration).")
+        txt = (f"- **Host median {us(host['median'])} us (S4) vs 5 us ({host['median'] / TARGETS['median_ns']:.2f}x"
+               f"{'; adversarial ' + us(adv['median']) + ' us' if adv else ''}).** Stages (medians): kin "
+               f"{us(sm['kin'])}, safety {us(sm['safety'])}, task {us(sm['task'])}, ik {us(sm['ik'])} us of {us(full)} us.")
+        if cg:
+            rows = []
+            for parent, child in (("safety_step", "safety_dist_query"), ("safety_step", "kin_fk"),
+                                  ("safety_step", "safety_proxies_pose"), ("safety_step", "safety_rep_step"),
+                                  ("safety_step", "safety_sp_compute"), ("safety_step", "safety_human_update"),
+                                  ("fw_ctrl_tick", "ik_step"), ("step_checked", "ik_svd_thin"),
+                                  ("step_checked", "ik_leak_clamp"), ("fw_ctrl_tick", "kin_fk"),
+                                  ("fw_ctrl_tick", "ctrl_task_twist")):
+                v, _ = child_cost(cg, parent, child)
+                if v > 0:
+                    rows.append(f"`{child}` ({parent}) {v:.0f} ({100.0 * v / med:.0f} %)")
+            txt += (f" In instructions the tick is {med:.0f} (callgrind median; {ins_ipns(host, med)}); where they go: " +
+                    ", ".join(rows) + ". The distance query is no longer 70 % of the tick but still the largest item: "
+                    "126 segment-pair distances (14 proxies x 9 lanes, 112 of them active with the default 8 human "
+                    "volumes), one exp per pair for the smooth minima and the three witness evaluations; at about "
+                    "2 us on this host it is within the 2-4 us physical scale of the issue, but the other stages add "
+                    "up to more than 5 us together with it. The two FK evaluations (the controller's and the safety "
+                    "path's own on the measured q, by design) and the task stage are in firmware/kin, firmware/ctrl "
+                    "and firmware/traj, outside this change (see the report to the lead).")
         doc(txt)
-    if host and host["max"] > TARGETS["max_ns"]:
+    if host and host["fp999"] > TARGETS["p999_ns"]:
         any_miss = True
-        doc(f"- **Host max {us(host['max'])} us vs 25 us.** p99 is {us(host['p99'])} us and p99.9 {us(host['p999'])} us. "
-            "The slowest ticks take the median time when the same inputs are replayed (section 1): those maxima are "
-            "the process being descheduled or interrupted (a 2-core VM shared with other builds: load average above), "
-            f"not slow inputs. Taking per tick the faster of two runs on identical inputs removes most of that noise: "
-            f"p99.9 {us(host['fp999'])} us, max {us(host['fmax'])} us (a tick hit in both runs); the work itself "
-            "varies by a few percent only (section 3: instruction counts). Either way the max target cannot be met "
-            "while the median itself is above 25 us.")
-    if eig and eig["r3"] < TARGETS["eigen_ratio"]:
+        doc(f"- **Per-tick min-of-two p99.9 {us(host['fp999'])} us vs 10 us.** The slowest filtered ticks are listed "
+            "in section 1; with the median above 5 us on a 2-core VM shared with other builds, preemption that hits "
+            "both passes of a tick still reaches the tail.")
+    if eig and (eig["r3"] < TARGETS["eigen_ratio"] or eig["r6"] < TARGETS["eigen_ratio"]):
         any_miss = True
-        txt = (f"- **Eigen ratio {eig['r3']:.2f}x on S4's 3x7 task ({eig['r6']:.2f}x on 6x7) vs 1.5x.** FK + Jacobian is "
-               f"{eig['fkj']:.2f}x faster than Eigen's `Matrix4d` chain and the 3x7 SVD alone {eig['svd3']:.2f}x; the "
-               f"SVD is {us(eig['t3_svd_fw'])} us of the firmware's {us(eig['t3_fw'])} us.")
-        if ins:
-            cg = ins["cg"]
-            sv, _ = child_cost(cg, "step_checked", "ik_svd")
-            cb, _ = child_cost(cg, "ik_svd_bounded", "ik_complete_basis")
-            if sv > 0 and cb > 0:
-                txt += (f" Inside the tick (callgrind, S4's 3x7 task) `ik_svd` is {sv:.0f} instructions, of which "
-                        f"`ik_complete_basis` is {cb:.0f} ({100.0 * cb / sv:.0f} %): it normalises the 3 Jacobi columns "
-                        "into V with two Gram-Schmidt passes each and completes V to a 7x7 orthonormal basis with 4 "
-                        "canonical vectors (a best-candidate search and two Gram-Schmidt passes against every previous "
-                        "column each); the Jacobi sweeps on G = J^T (3 column pairs per sweep) are the cheap part. The "
-                        "completion is only needed because `ik_nullspace_projector` forms N = sum_{i>=r} v_i v_i^T from "
-                        "the completion vectors; "
-                        "N = I - V_r V_r^T from the r = 3 singular vectors needs none.")
-        doc(txt + " On the 6x7 task (15 pairs per sweep, one completion vector) the firmware's Jacobi is the "
-            "faster of the two.")
+        doc(f"- **Eigen ratio {eig['r3']:.2f}x (3x7) / {eig['r6']:.2f}x (6x7) vs 1.5x.** FK + Jacobian "
+            f"{eig['fkj']:.2f}x, the 3x7 SVD alone {eig['svd3']:.2f}x; see section 2.")
+    if q:
+        lo = min(v for v in q["ratio"].values() if v is not None)
+        if lo < TARGETS["fcl_ratio"]:
+            any_miss = True
+            doc(f"- **Capsule-capsule distance {lo:.2f}x FCL's vs 8x.** The query's {q['pair_ns']:.1f} ns per pair "
+                "include everything it does per pair and per call (validation, the smooth-minimum exp, the group and "
+                "capsule minima, three witness evaluations with the five-candidate routine); the clamped closed form "
+                "itself is about half of it. FCL's capsule-capsule case is itself a closed form (no GJK), about "
+                f"{q['fcl_ns']['libccd']:.0f} ns with its collision-object dispatch. The host build has no -march: "
+                "two doubles per SSE2 operation, and the selects of the three clamps compile to compare/and/andnot/or "
+                "sequences.")
+    if tgt and tgt["n"] > TARGETS["target_insns"]:
+        any_miss = True
+        doc(f"- **Target {tgt['n']} instructions per tick vs 75,000 ({tgt['n'] / TARGETS['target_insns']:.2f}x).**")
     if ins and ins["ratio"] > TARGETS["insn_ratio"]:
         any_miss = True
         t = ins["tmax"]
         doc(f"- **Instruction max/min {ins['ratio']:.3f} vs 1.2.** The max path is `{t['name']}` "
             f"(mode {t['info'].get('mode')}, sweeps {t['info'].get('sweeps')}): see section 3.")
-    if tgt and tgt.get("full") and tgt["n"] > TARGETS["target_insns"]:
+    if hs.get("status") == "measured" and float(hs.get("rtf", 0)) < TARGETS["rtf"]:
         any_miss = True
-        txt = (f"- **Target {tgt['n']} instructions per tick vs 150,000 ({tgt['n'] / TARGETS['target_insns']:.2f}x).** "
-               "It is the same source as the host build (float, Thumb-2, -Os), so the host profile of section 3 "
-               "shows where the instructions go")
-        if ins:
-            cg = ins["cg"]
-            q, _ = child_cost(cg, "safety_step", "safety_dist_query")
-            fin = sum(v for f, v in cg["excl"] if f.startswith("fw_all_finite"))
-            ex = sum(v for f, v in cg["excl"] if f.startswith(("exp", "__ieee754_exp", "__exp")))
-            txt += (f": there `safety_step` is {100.0 * ins['tmax']['stages']['safety'] / ins['tmax']['total']:.0f} % "
-                    f"of the tick and `safety_dist_query` alone {100.0 * q / ins['median']:.0f} %. The target needs "
-                    f"{tgt['n'] - TARGETS['target_insns']} fewer instructions per tick; for scale, on the host the "
-                    f"distance query's out-of-line finiteness checks are {fin:.0f} and its smooth-minimum `exp`s "
-                    f"{ex:.0f} instructions per tick (x86-64 counts, not target counts)")
-        doc(txt + ". The count also includes the plant step and the person generator of the target's test harness "
-            "(not separated).")
+        doc(f"- **Lockstep real-time factor {hs.get('rtf')} vs 10.** The factor covers the whole loop (ODE step, LCM "
+            "both ways on loopback, encode/decode, the firmware tick); the firmware tick is a few microseconds of "
+            f"each 1 ms step's {1000.0 / float(hs.get('rtf')):.0f} us of wall time here, so the rest of the loop "
+            "(hostsim, LCM, fw_host) sets it: outside this change (hostsim/, firmware/port/host/).")
     if not any_miss:
         doc("No measured target is missed.")
     doc()
 
 
+def ins_ipns(host, med):
+    return f"{med / host['median']:.1f} instructions per ns at the host median" if host and host.get("median") else ""
+
+
 def cmd_results(d, out):
     m = read_kv(os.path.join(d, "machine.txt"))
     t = read_kv(os.path.join(d, "time.txt"))
+    ta = read_kv(os.path.join(d, "time_adv.txt"))
     e = read_kv(os.path.join(d, "eigen.txt"))
+    qk = read_kv(os.path.join(d, "query.txt"))
     tg = read_kv(os.path.join(d, "target.txt"))
+    tga = read_kv(os.path.join(d, "target_adv.txt"))
     hs = read_kv(os.path.join(d, "hostsim.txt"))
     cg_status = read_kv(os.path.join(d, "cg_status.txt"))
-    cg = None
-    p = os.path.join(d, "cg_parsed.json")
-    if os.path.exists(p):
-        with open(p) as f:
-            cg = json.load(f)
+    cga_status = read_kv(os.path.join(d, "cg_adv_status.txt"))
+
+    def load(name):
+        p = os.path.join(d, name)
+        if os.path.exists(p):
+            with open(p) as f:
+                return json.load(f)
+        return None
+    cg = load("cg_parsed.json")
+    cga = load("cg_adv_parsed.json")
+    base = None
+    bp = os.path.join(os.path.dirname(os.path.abspath(__file__)), "baseline_main.json")
+    if os.path.exists(bp):
+        with open(bp) as f:
+            base = json.load(f)
     m.setdefault("cg_episodes", os.environ.get("BENCH_CG_EPISODES", "?"))
 
     body = Doc()
     section_machine(body, m)
     host = section_host(body, t, cg)
+    adv = section_host(body, ta, cga, title="## 1b. Host tick time on the adversarial set (every proxy within 5 cm)",
+                       adversarial=True)
     eig = section_eigen(body, e)
+    q = section_query(body, qk)
     ins = section_insn(body, cg, cg_status, m)
-    tgt = section_target(body, tg, os.path.join(d, "target_raw.txt"))
+    ins_adv = section_insn(body, cga, cga_status, m, title="## 3b. Instructions per tick under callgrind, adversarial set",
+                           adversarial=True)
+    tgt = section_target(body, tg, os.path.join(d, "target_raw.txt"), tga, os.path.join(d, "target_adv_raw.txt"))
     section_hostsim(body, hs)
+    section_before_after(body, base, host, adv, ins, ins_adv, tgt, eig, q, hs)
 
     doc = Doc()
     doc("# make bench: results")
     doc()
     doc("Generated by `make bench` (mk/bench.mk, bench/run_bench.sh, bench/report.py); do not edit by hand. "
-        "Targets of issue 9 item 3 are reported here, not asserted.")
+        "Targets of issue 15 are reported here, not asserted.")
     if m.get("bench_ticks") and int(m["bench_ticks"]) < 1000000:
         doc()
         doc(f"**Partial run: BENCH_TICKS={m['bench_ticks']} (< 1e6). Not the committed results.**")
     doc()
     doc("## Summary against the targets")
     doc()
-    doc.table(["target", "measured", "verdict"], summary_rows(host, eig, ins, tgt, hs))
-    misses(doc, host, eig, ins, tgt)
+    doc.table(["target", "measured", "verdict"], summary_rows(host, adv, eig, ins, ins_adv, tgt, q, hs))
+    misses(doc, host, adv, eig, ins, tgt, q, hs)
     doc.lines.extend(body.lines)
     doc("## Reproduce")
     doc()
-    doc(f"`make bench` ({m.get('wall_s', '?')} s for this run, builds of the target image and of hostsim/fw_host "
+    doc(f"`make bench` ({m.get('wall_s', '?')} s for this run, builds of the target images and of hostsim/fw_host "
         "included, on the loaded machine above; `make BUILD=build-bench BENCH_TICKS=20000 bench` for a quick look, "
-        "marked as a partial run). Intermediate outputs: `$(BUILD)/bench/*.txt` and `cg_parsed.json`; the seed is "
-        "BENCH_SEED (default 1), so the episodes, inputs and instruction counts repeat exactly.")
+        "marked as a partial run). Intermediate outputs: `$(BUILD)/bench/*.txt`, `cg_parsed.json` and "
+        "`cg_adv_parsed.json`; the seed is BENCH_SEED (default 1), so the episodes, inputs and instruction counts "
+        "repeat exactly.")
     with open(out, "w") as f:
         f.write("\n".join(doc.lines).rstrip() + "\n")
     return 0

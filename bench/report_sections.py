@@ -35,18 +35,28 @@ def section_machine(doc, m):
     ])
 
 
-def section_host(doc, t, cg):
-    doc("## 1. Host tick time (S4, kinematic plant, synthetic person)")
+ADV_PERSON = ("the adversarial set of issue 15 instead of the synthetic person's motion: every tick the "
+              "skeleton is rebuilt around the measured posture (`bench/bench_adv.c`: right arm along one side of "
+              "the link chain, left arm along the other, torso and head beside links 2 and 4, each joint's volume "
+              "2 cm outside its proxy), so every proxy is within 5 cm of a human volume (measured per tick in "
+              "section 3b), the frame is a valid one (accepted: no FAULT) and the supervisor holds; the start "
+              "posture is drawn until that holds")
+
+
+def section_host(doc, t, cg, title="## 1. Host tick time (S4, kinematic plant, synthetic person)", adversarial=False):
+    doc(title)
     doc()
     if not t:
         doc("not measured: bench_tick time wrote nothing")
         return {}
     n = int(num(t, "ticks", 0))
+    person = (ADV_PERSON if adversarial else
+              "a seeded random person (stand point, reach point, reach time, hold, withdraw)")
     doc(f"Method: {t.get('episodes')} episodes of {t.get('episode_ticks')} ticks = {n} ticks of scenario S4 "
         "(LSPB + person + null-space secondaries, 1 ms) at default configuration, closed loop on the kinematic "
         "plant (`sim_plant`, ideal servo) with the synthetic person (`sim_human`). Each episode starts from a "
         "seeded random posture uniform inside the joint limits less 10 % of each range (every link origin above "
-        "the tabletop), and has a seeded random person (stand point, reach point, reach time, hold, withdraw); "
+        f"the tabletop), and has {person}; "
         "the skeleton arrives every tick (1 kHz instead of 30 Hz), so every tick also validates a frame and "
         "rebuilds the capsules. Each `fw_ctrl_tick` call is timed with `clock_gettime(CLOCK_MONOTONIC)` "
         f"around it; the process is pinned to CPU {t.get('pinned_cpu')} (`sched_setaffinity`); "
@@ -127,8 +137,9 @@ def section_eigen(doc, e):
     doc(f"Method: {e.get('t3.inputs', '?')} seeded random joint vectors uniform inside the joint limits, random task "
         f"twists and secondaries, λ = {e.get('lambda')}; {e.get('calls')} calls of each version, interleaved input "
         "by input with the order alternating, each call timed with `clock_gettime` around it, in one process "
-        f"pinned to CPU {e.get('pinned_cpu')}. Firmware: `kin_fk` + `kin_jacobian` + `ik_svd` + `ik_svd_rank` + "
-        "`ik_dls_apply` + `ik_nullspace_projector` + `fw_mat_apply`. Eigen "
+        f"pinned to CPU {e.get('pinned_cpu')}. Firmware: `kin_fk` + `kin_jacobian` + `ik_svd_thin` (the tick's SVD: no "
+        "completion of V, issue 15) + `ik_svd_rank` + "
+        "`ik_dls_apply` + `ik_nullspace_projector` (N = I - V_r V_r^T) + `fw_mat_apply`. Eigen "
         f"{e.get('eigen_version')} (`bench/bench_eigen.cpp`, -DNDEBUG): modified-DH FK as `Matrix4d` products "
         "Rx Tx Rz Tz, geometric Jacobian, `JacobiSVD<Matrix<double,m,7>>(J, ComputeFullU | ComputeFullV)`, "
         "`qdot = V diag(s/(s^2+λ^2)) U^T xdot + (I - V_r V_r^T) b`. m = 3 is S1-S4's translational task (the "
@@ -157,9 +168,19 @@ def section_eigen(doc, e):
             "fkj_fw": num(e, "fkj.fw.median")}
 
 
-def section_insn(doc, cg, cg_status, m):
-    doc("## 3. Instructions per tick under callgrind (host build)")
+def section_insn(doc, cg, cg_status, m, title="## 3. Instructions per tick under callgrind (host build)",
+                 adversarial=False):
+    doc(title)
     doc()
+    if adversarial and cg and cg.get("ok"):
+        covers = [float(t["info"]["cover"]) for t in cg["ticks"] if "cover" in t.get("info", {})]
+        if covers:
+            doc(f"The adversarial set of section 1b (`BENCH_ADV=1`, {m.get('cg_adv_episodes', '?')} episodes). "
+                "How close the person is, per measured tick: the largest over the 14 proxies of the distance to the "
+                f"nearest human volume is {min(covers):.4f} .. {max(covers):.4f} m (median "
+                f"{statistics.median(covers):.4f} m); every proxy within 5 cm on {sum(c <= 0.05 for c in covers)} of "
+                f"{len(covers)} measured ticks.")
+            doc()
     if not cg or not cg.get("ok"):
         reason = (cg or {}).get("reason") or cg_status.get("reason") or "callgrind did not run"
         doc(f"not measured: {reason}")
@@ -224,14 +245,15 @@ def section_insn(doc, cg, cg_status, m):
         doc("The max path is the start tick of an episode (k = 0): it latches the reference configuration with an "
             "extra `kin_fk` and plans the LSPB move (`ctrl_task_start` -> `traj_lspb_init`, counted in the rest of "
             "`fw_ctrl_tick`) before the regular tick. Among the other ticks the spread comes from the SVD's sweep "
-            "count, the LSPB phase (a re-plan on resume) and which distance candidates win.")
+            "count, the LSPB phase (a re-plan on resume), the number of smooth-minimum terms within the cut-off "
+            "and which of the five candidates wins in the three witness evaluations.")
     doc()
 
     doc("Where the instructions go (mean per measured tick; inclusive cost of each direct call):")
     doc()
     rows = []
     for parent in ("fw_ctrl_tick", "safety_step", "safety_dist_query", "safety_dist_capsule_capsule",
-                   "ik_step", "step_checked", "ik_svd_bounded"):
+                   "ik_step", "step_checked", "ik_svd_thin", "svd_run"):
         for b, v, c in cg["children"].get(parent, [])[:8]:
             if v >= 0.005 * med_total:
                 rows.append([parent, b, f"{c:.1f}", f"{v:.0f}", f"{100.0 * v / med_total:.1f} %"])
@@ -241,18 +263,12 @@ def section_insn(doc, cg, cg_status, m):
     doc.table(["function", "instructions per tick", "share"],
               [[f, f"{v:.0f}", f"{100.0 * v / med_total:.1f} %"] for f, v in cg["excl"][:12]])
     return {"min": tmin["total"], "max": tmax["total"], "median": med_total, "ratio": ratio,
-            "ratio_steady": ratio_steady, "tmax": tmax, "cg": cg}
+            "ratio_steady": ratio_steady, "tmax": tmax, "tmin": tmin, "cg": cg, "totals": allt,
+            "steady": steady, "stage_median": {k: statistics.median([t["stages"][k] for t in ticks])
+                                               for k in ("kin", "safety", "task", "ik", "glue")}}
 
 
-def section_target(doc, tg, raw_path):
-    doc("## 4. Instructions per tick of the target build under emulation")
-    doc()
-    status = tg.get("status", "not_measured")
-    body = tg.get("body")
-    if status != "measured":
-        doc(f"not measured: {tg.get('reason', 'the target helper has no instruction-count entry')}")
-        doc()
-        return None
+def read_counts(raw_path):
     counts = []
     try:
         with open(raw_path) as f:
@@ -262,42 +278,169 @@ def section_target(doc, tg, raw_path):
                     counts.append((int(m.group(1)), int(m.group(2))))
     except OSError:
         pass
-    summary = tg.get("summary", "")
-    mx = re.search(r"max=(\d+)", summary)
-    if not counts and mx is None:
+    return counts
+
+
+def section_target(doc, tg, raw_path, tga, raw_adv_path):
+    doc("## 4. Instructions per tick of the target build under emulation")
+    doc()
+    status = tg.get("status", "not_measured")
+    if status != "measured":
+        doc(f"not measured: {tg.get('reason', 'the target helper has no instruction-count entry')}")
+        doc()
+        return None
+    counts = read_counts(raw_path)
+    if not counts:
         doc(f"not measured: the count script printed no per-tick counts ({tg.get('method')})")
         doc()
         return None
     doc(f"Method: `{tg.get('method')}`: the Cortex-M7 float build (`-Os`, fpv5-sp-d16, mk/target.mk) under "
         "QEMU, exact count of the instructions executed inside the tick body per tick (the target helper's "
-        f"script). Its line: `{summary}`")
+        f"script). Its line: `{tg.get('summary', '')}`")
     doc()
-    if body == "fk_jacobian_only":
-        n = max(c for _, c in counts) if counts else int(mx.group(1))
-        doc("**This is not the control tick.** The target's tick body (`cm_tick_body` in "
-            "`firmware/port/cortex-m/cm_tick.c`) is still only `kin_fk` + `kin_jacobian` on a triangle-wave joint "
-            "vector, so the 150,000-instruction target for the full tick is **not measured**; FK + Jacobian alone "
-            f"take {n} Thumb-2 instructions (float build).")
-        doc()
-        return {"n": n, "full": False}
-    steady = [c for k, c in counts if k > 0]
-    t0 = [c for k, c in counts if k == 0]
-    xs = sorted(c for _, c in counts)
-    n = max(steady) if steady else (xs[-1] if xs else int(mx.group(1)))
     doc("What the count covers: `cm_tick_body` (`firmware/port/cortex-m/cm_tick.c`) = the synthetic person's frame "
         "(30 Hz: a new frame every 33rd tick), `fw_ctrl_tick` for S4 at 1 ms from the Franka ready pose, and the "
         "kinematic plant step; on tick 0 it also (re)initialises the controller (`cm_tick_init` -> `fw_ctrl_init`) "
         "and the tick latches its start (extra FK, LSPB plan). The person stands far away in these first ticks "
-        "(INIT -> HOLD), which costs the same work per tick within a few percent on the host (section 3).")
+        "(INIT -> HOLD). The adversarial image `build/target/fw-qemu-adv.elf` (mk/bench.mk) links "
+        "`bench/cm_tick_adv.c` instead: the same controller from the same pose with the person of section 1b "
+        "wrapped around it (every proxy within 5 cm: 0.5 cm at the ready pose on the host), a new frame on "
+        "every tick (1 kHz: every tick validates a frame and rebuilds the capsules), the joints computed once on "
+        "tick 0.")
     doc()
-    if xs:
-        doc.table(["ticks", "min", "median", "mean", "max", "max without tick 0", "tick 0"],
-                  [[len(xs), xs[0], f"{statistics.median(xs):.0f}", f"{statistics.mean(xs):.0f}", xs[-1],
-                    max(steady) if steady else "", t0[0] if t0 else ""]])
-    doc(f"Against the 150,000 target (regular ticks, without tick 0): {n} = {n / TARGETS['target_insns']:.2f}x: "
-        f"{verdict(n <= TARGETS['target_insns'])}.")
+    sets = [("regular (cm_tick.c)", counts)]
+    adv_counts = read_counts(raw_adv_path) if tga.get("status") == "measured" else []
+    if adv_counts:
+        sets.append(("adversarial (cm_tick_adv.c)", adv_counts))
+    rows = []
+    for label, cs in sets:
+        xs = sorted(c for _, c in cs)
+        steady = [c for k, c in cs if k > 0]
+        t0 = [c for k, c in cs if k == 0]
+        rows.append([label, len(xs), min(steady), f"{statistics.median(steady):.0f}", max(steady),
+                     t0[0] if t0 else "", f"{max(steady) / TARGETS['target_mhz']:.1f} us"])
+    doc.table(["image", "ticks", "min (without tick 0)", "median", "max (without tick 0)", "tick 0 (init + start)",
+               f"max at {TARGETS['target_mhz']:.0f} MHz, CPI = 1 (estimate)"], rows)
+    if tga.get("status") != "measured":
+        doc(f"adversarial image not measured: {tga.get('reason', '?')}")
+        doc()
+    steady_all = [c for _, cs in sets for k, c in cs if k > 0]
+    n = max(steady_all)
+    lo = min(steady_all)
+    t0_all = [c for _, cs in sets for k, c in cs if k == 0]
+    doc(f"Against the 75,000 target (regular ticks of both images, worst case included): max {n} = "
+        f"{n / TARGETS['target_insns']:.2f}x the target: {verdict(n <= TARGETS['target_insns'])}; max/min over both "
+        f"images {n / lo:.3f}. The time at {TARGETS['target_mhz']:.0f} MHz is an estimate: instructions x an assumed "
+        f"CPI of 1 ({n} / {TARGETS['target_mhz']:.0f} MHz = {n / TARGETS['target_mhz']:.1f} us of the 1000 us "
+        "period); the real Cortex-M7 dual-issues some pairs and stalls on flash wait states, divisions (VDIV, 14 "
+        "cycles) and square roots (VSQRT, 14 cycles), which QEMU does not model. Tick 0 (controller "
+        f"initialisation + the start of the move, once per run) takes {max(t0_all)}.")
     doc()
-    return {"n": n, "full": True, "min": xs[0] if xs else None, "t0": t0[0] if t0 else None}
+    return {"n": n, "full": True, "min": lo, "t0": max(t0_all), "adv": bool(adv_counts),
+            "reg_max": max(c for k, c in counts if k > 0),
+            "adv_max": max(c for k, c in adv_counts if k > 0) if adv_counts else None}
+
+
+def section_query(doc, q):
+    doc("## 2b. The capsule-capsule distance against FCL, and the query alone")
+    doc()
+    if not q:
+        doc("not measured: bench_query wrote nothing")
+        doc()
+        return None
+    doc(f"Method: `bench/bench_query.cpp`, one process pinned to CPU {q.get('pinned_cpu')}: {q.get('pairs')} capsule "
+        f"pairs = {q.get('scenes')} seeded random scenes of 14 robot x 9 human capsules (segments 0.05-0.5 m in a "
+        "2 m cube, radii 0.03-0.15 m). The same pairs, in the same run, interleaved scene by scene over "
+        f"{q.get('reps')} rounds: the firmware's query (`safety_dist_query` on the scene, per pair = its time / 126: "
+        "everything the query does, the witnesses of the group minima and the smooth minima included); the "
+        "firmware's single-pair routine `safety_dist_capsule_capsule` (five candidates and witnesses, what the "
+        f"query keeps for the minima); FCL {q.get('fcl_version')} (Debian libfcl-dev, what MoveIt uses): "
+        "`fcl::distance` on two `CollisionObjectd` holding `fcl::Capsuled` (built once; the call timed, its "
+        "result cleared), `DistanceRequestd` with `GST_LIBCCD` and with `GST_INDEP`, without and with nearest "
+        "points. Times per pair, median over the scenes and rounds.")
+    doc()
+    base = num(q, "pair_query_ns.median")
+    rows = []
+    for key, label in (("pair_query_ns", "firmware: the query, per pair"),
+                       ("pair_single_ns", "firmware: safety_dist_capsule_capsule (with witnesses)"),
+                       ("pair_fcl_libccd_ns", "FCL fcl::distance, GST_LIBCCD"),
+                       ("pair_fcl_indep_ns", "FCL fcl::distance, GST_INDEP"),
+                       ("pair_fcl_libccd_points_ns", "FCL, GST_LIBCCD, nearest points"),
+                       ("pair_fcl_indep_points_ns", "FCL, GST_INDEP, nearest points")):
+        med = num(q, f"{key}.median")
+        rows.append([label, f"{med:.1f}", f"{num(q, key + '.p99', 0):.1f}", f"{num(q, key + '.min', 0):.1f}",
+                     f"{med / base:.1f}x" if (med and base) else ""])
+    doc.table(["per capsule pair (ns)", "median", "p99", "min", "time / the query's"], rows)
+    doc(f"Agreement on the {q.get('separated_pairs')} pairs that do not overlap: max |d_FCL - d_firmware| = "
+        f"{q.get('fcl_libccd.max_abs_diff')} m (GST_LIBCCD), {q.get('fcl_indep.max_abs_diff')} m (GST_INDEP); the "
+        f"query's minimum equals the pair-by-pair minimum to {q.get('query_vs_pairs.max_abs_diff')} m.")
+    doc()
+    doc(f"The whole query per call ({q.get('query_calls')} calls each, interleaved): random postures with a person in "
+        f"front of the table (112 pairs) {us(num(q, 'query_s4_ns.median'))} us median "
+        f"(p99 {us(num(q, 'query_s4_ns.p99'))}); the adversarial set ({q.get('query_adv.pairs')} pairs, every proxy "
+        f"within 5 cm of a human volume on {q.get('query_adv.covered')} of {q.get('query_calls')} draws, worst "
+        f"{q.get('query_adv.worst_cover_m')} m) {us(num(q, 'query_adv_ns.median'))} us median "
+        f"(p99 {us(num(q, 'query_adv_ns.p99'))}). The query has no broad phase: its work is the same for both.")
+    doc()
+    r = {}
+    for s in ("libccd", "indep"):
+        f = num(q, f"pair_fcl_{s}_ns.median")
+        r[s] = (f / base) if (f and base) else None
+    return {"ratio": r, "pair_ns": base, "single_ns": num(q, "pair_single_ns.median"),
+            "fcl_ns": {s: num(q, f"pair_fcl_{s}_ns.median") for s in ("libccd", "indep")},
+            "query_s4_ns": num(q, "query_s4_ns.median"), "query_adv_ns": num(q, "query_adv_ns.median")}
+
+
+def section_before_after(doc, base, host, adv, ins, ins_adv, tgt, eig, q, hs):
+    doc("## 6. Before and after (issue 15)")
+    doc()
+    if not base:
+        doc("not available: bench/baseline_main.json is missing")
+        doc()
+        return
+    doc(f"Before: {base['source']}. After: this run. Host times are medians; instructions are callgrind "
+        "medians per stage (x86-64) and the target's regular-tick maximum.")
+    doc()
+    rows = []
+
+    def row(label, b, a, unit, fmt="{:.2f}", higher_better=False):
+        if a is None:
+            rows.append([label, fmt.format(b) if b is not None else "", "not measured", unit, ""])
+        elif b is None:
+            rows.append([label, "(not measured before)", fmt.format(a), unit, ""])
+        elif higher_better:
+            rows.append([label, fmt.format(b), fmt.format(a), unit, f"{a / b:.1f}x better" if b else ""])
+        else:
+            rows.append([label, fmt.format(b), fmt.format(a), unit, f"{b / a:.1f}x less" if a else ""])
+    hs_med = host.get("stage_medians", {}) if host else {}
+    row("host full tick (S4)", base["host_full_median_us"], host["median"] / 1000.0 if host else None, "us")
+    row("host full tick, adversarial set", None, adv["median"] / 1000.0 if adv else None, "us")
+    row("host per-tick min-of-two p99.9", base["host_filtered_p999_us"], host["fp999"] / 1000.0 if host else None, "us")
+    for k in ("kin", "safety", "task", "ik"):
+        row(f"host stage {k}", base["host_stage_median_us"][k], (hs_med.get(k) or 0) / 1000.0 if host else None, "us")
+    row("callgrind tick (S4)", base["cg_median_total"], ins["median"] if ins else None, "instr", "{:.0f}")
+    for k in ("kin", "safety", "task", "ik", "glue"):
+        row(f"callgrind stage {k}", base["cg_stage_median"][k], ins["stage_median"][k] if ins else None, "instr", "{:.0f}")
+    if ins:
+        from report_util import child_cost
+        qv, _ = child_cost(ins["cg"], "safety_step", "safety_dist_query")
+        sv, _ = child_cost(ins["cg"], "step_checked", "ik_svd_thin")
+        pv, _ = child_cost(ins["cg"], "safety_step", "safety_proxies_pose")
+        row("  of which safety_dist_query (mean)", base["cg_query_mean"], qv, "instr", "{:.0f}")
+        row("  of which the SVD (ik_svd -> ik_svd_thin, mean)", base["cg_ik_svd_mean"], sv, "instr", "{:.0f}")
+        row("  of which safety_proxies_pose (mean)", base["cg_proxies_pose_mean"], pv, "instr", "{:.0f}")
+    row("callgrind tick, adversarial set", None, ins_adv["median"] if ins_adv else None, "instr", "{:.0f}")
+    row("target tick, regular max", base["target_regular_max"], tgt.get("reg_max") if tgt else None, "instr", "{:.0f}")
+    row("target tick, adversarial max", None, tgt.get("adv_max") if tgt else None, "instr", "{:.0f}")
+    row("Eigen / firmware, 3x7", base["eigen_ratio_3x7"], eig["r3"] if eig else None, "x", higher_better=True)
+    row("Eigen / firmware, 6x7", base["eigen_ratio_6x7"], eig["r6"] if eig else None, "x", higher_better=True)
+    row("capsule pair, firmware (single routine before, the query after)", base["pair_fw_ns"],
+        q["pair_ns"] if q else None, "ns", "{:.0f}")
+    row("capsule pair, FCL", base["pair_fcl_ns"], q["fcl_ns"]["libccd"] if q else None, "ns", "{:.0f}")
+    row("lockstep real-time factor", base["rtf"], num(hs, "rtf"), "x", higher_better=True)
+    doc.table(["", "before", "after", "unit", "change"], rows)
+    doc(f"({base['pair_note']}.)")
+    doc()
 
 
 def section_hostsim(doc, hs):

@@ -9,9 +9,13 @@ STAGES = [("kin", ("kin_fk", "kin_jacobian"), "kin_fk + kin_jacobian (stage 2)")
           ("ik", ("ik_step",), "ik_step (stages 7-10)")]
 # Functions whose direct callees the report breaks down.
 PARENTS = ("fw_ctrl_tick", "safety_step", "safety_dist_query", "safety_dist_capsule_capsule",
-           "safety_segment_closest", "ik_step", "step_checked", "ik_svd_bounded")
-TARGETS = {"median_ns": 5000.0, "max_ns": 25000.0, "eigen_ratio": 1.5, "insn_ratio": 1.2,
-           "target_insns": 150000}
+           "safety_segment_closest", "ik_step", "step_checked", "ik_svd_thin", "svd_run")
+# Targets of issue 15 (reported, never asserted): host full-tick median, per-tick min-of-two
+# p99.9, the Eigen ratio on both tasks, the capsule distance against FCL, the target's
+# instructions per tick (adversarial set included), instruction max/min, lockstep RTF; the
+# target's clock for the CPI = 1 estimate.
+TARGETS = {"median_ns": 5000.0, "p999_ns": 10000.0, "eigen_ratio": 1.5, "fcl_ratio": 8.0,
+           "insn_ratio": 1.2, "target_insns": 75000, "rtf": 10.0, "target_mhz": 480.0}
 
 
 # ------------------------------------------------------------------------------- helpers

@@ -13,9 +13,10 @@ void ik_swap_columns(fw_mat_t *M, uint32_t rows, uint32_t i, uint32_t j);
 /* Turn the p x p storage Q, whose columns 0..k-1 hold candidate vectors with norms norm[c],
  * into orthonormal columns 0..cols-1 (ik_svd_basis.c): cols = p completes the basis, cols = k
  * stops after the singular vectors (columns k..p-1 are left as they are: zero in ik_svd).
- * Columns 0..k-1 are the same bits either way. Sets Q->rows = Q->cols = p. */
+ * Columns 0..k-1 are the same bits either way. converged: the Jacobi iteration converged (one
+ * Gram-Schmidt pass for the singular vectors instead of two). Sets Q->rows = Q->cols = p. */
 void ik_complete_basis(fw_mat_t *Q, uint32_t p, uint32_t k, uint32_t cols, const fw_real *norm,
-                       fw_real zero_norm);
+                       fw_real zero_norm, bool converged);
 
 /* y = M x for the first rows x cols block (no size checks; callers have checked). */
 void ik_mat_vec(const fw_mat_t *M, uint32_t rows, uint32_t cols, const fw_real *x, fw_real *y);

@@ -29,12 +29,17 @@
 fw_status_t ik_nullspace_projector(const ik_svd_t *svd, uint32_t rank, fw_mat_t *N)
 {
     const uint32_t n = svd->n;
-    const fw_status_t st = fw_mat_zero(N, n, n);
-    if (st != FW_OK) {
-        return st;
+    if ((n < 1u) || (n > FW_MAT_MAX) || (rank > svd->k)) {
+        const fw_status_t st = fw_mat_zero(N, n, n);
+        return (st != FW_OK) ? st : FW_ERR_ARG;
     }
-    if (rank > svd->k) {
-        return FW_ERR_ARG;
+    N->rows = (uint8_t)n;
+    N->cols = (uint8_t)n;
+    for (uint32_t a = n; a < FW_MAT_MAX; a++) { /* the padding stays zero (fw_mat_t) */
+        for (uint32_t b = 0u; b < FW_MAT_MAX; b++) {
+            N->a[a][b] = FW_R(0.0);
+            N->a[b][a] = FW_R(0.0);
+        }
     }
     /* N[a][b] = delta_ab - sum_{i < rank} V[a][i] V[b][i] (issue 15: from V_r, r <= 6 columns,
      * instead of the n - r completion columns): the products commute and are summed in the same

@@ -17,7 +17,8 @@
  *     c = 1 / sqrt(1 + t^2),  s = c t,
  *     g_i <- c g_i - s g_j,  g_j <- s g_i + c g_j,
  * which makes g_i . g_j = 0 with the smaller of the two possible angles (|theta| <= pi/4).
- * sqrt(1 + zeta^2) is evaluated as |zeta| sqrt(1 + 1/zeta^2) for |zeta| > 1 (no overflow).
+ * t is evaluated as sign(zeta) 2|gamma| / (|beta - alpha| + sqrt((beta - alpha)^2 + 4 gamma^2))
+ * (the same quotient times |2 gamma|; no overflow in the scaled problem, see jacobi_tan).
  *
  * Scaling: A is divided by max |a_ij| first (and s multiplied back at the end), so squares of
  * column norms neither overflow nor underflow for any finite A with max |a_ij| <= FW_REAL_MAX/8.
@@ -31,8 +32,10 @@
  * as exactly zero: it is never rotated and its singular vector comes from the basis completion.
  * Its whole contribution to A is below eps^2 max|a_ij|, far under the rounding level. */
 #define SVD_ZERO_COL (FW_EPS * FW_EPS)
+#define SVD_ZERO_COL2 (SVD_ZERO_COL * SVD_ZERO_COL)
 
-static void set_identity_sizes(ik_svd_t *out, uint32_t m, uint32_t n)
+/* Sizes, sweeps and s = 0 (m, n out of range: 1 x 1). */
+static void set_sizes(ik_svd_t *out, uint32_t m, uint32_t n)
 {
     const bool ok = (m >= 1u) && (m <= FW_MAT_MAX) && (n >= 1u) && (n <= FW_MAT_MAX);
     const uint32_t mm = ok ? m : 1u;
@@ -41,11 +44,19 @@ static void set_identity_sizes(ik_svd_t *out, uint32_t m, uint32_t n)
     out->n = (uint8_t)nn;
     out->k = (uint8_t)((mm < nn) ? mm : nn);
     out->sweeps = 0u;
+    out->full = true;
     for (uint32_t i = 0u; i < FW_MAT_MAX; i++) {
         out->s[i] = FW_R(0.0);
     }
-    (void)fw_mat_identity(&out->U, mm);
-    (void)fw_mat_identity(&out->V, nn);
+}
+
+/* The documented output of a refused input: s = 0, U and V identities. */
+static fw_status_t refuse(ik_svd_t *out, uint32_t m, uint32_t n, fw_status_t st)
+{
+    set_sizes(out, m, n);
+    (void)fw_mat_identity(&out->U, out->m);
+    (void)fw_mat_identity(&out->V, out->n);
+    return st;
 }
 
 /* Rotate columns i and j of the first `rows` rows of M by (c, s): see the header comment. */
@@ -60,19 +71,17 @@ static void rotate_columns(fw_mat_t *M, uint32_t rows, uint32_t i, uint32_t j, f
     }
 }
 
-/* tan of the Jacobi angle for zeta = (beta - alpha) / (2 gamma), |t| <= 1. */
-static fw_real jacobi_tan(fw_real zeta)
+/* tan of the Jacobi angle, |t| <= 1: t = sign(zeta) / (|zeta| + sqrt(1 + zeta^2)) with
+ * zeta = (beta - alpha) / (2 gamma), multiplied through by |2 gamma| (issue 15: one division
+ * and one square root instead of three divisions and one; no overflow because in the scaled
+ * problem alpha, beta <= p and |gamma| <= p). sign(zeta) < 0 exactly when (beta - alpha) gamma
+ * < 0, and zeta = 0 gives t = +1 as before. */
+static fw_real jacobi_tan(fw_real alpha, fw_real beta, fw_real gamma)
 {
-    const fw_real az = fw_fabs(zeta);
-    fw_real root;
-    if (az > FW_R(1.0)) {
-        const fw_real inv = FW_R(1.0) / az; /* may underflow to 0: then root = az */
-        root = az * fw_sqrt(FW_R(1.0) + (inv * inv));
-    } else {
-        root = fw_sqrt(FW_R(1.0) + (az * az));
-    }
-    const fw_real t = FW_R(1.0) / (az + root);
-    return (zeta < FW_R(0.0)) ? -t : t;
+    const fw_real d = beta - alpha;
+    const fw_real g2 = FW_R(2.0) * fw_fabs(gamma);
+    const fw_real t = g2 / (fw_fabs(d) + fw_sqrt((d * d) + (g2 * g2)));
+    return ((d * gamma) < FW_R(0.0)) ? -t : t;
 }
 
 /* One cyclic sweep over all pairs (i < j) in row order; returns the number of rotations. */
@@ -89,13 +98,14 @@ static uint32_t jacobi_sweep(fw_mat_t *G, fw_mat_t *W, uint32_t p, uint32_t k)
                 beta += G->a[r][j] * G->a[r][j];
                 gamma += G->a[r][i] * G->a[r][j];
             }
-            const fw_real ni = fw_sqrt(alpha);
-            const fw_real nj = fw_sqrt(beta);
-            if ((ni <= SVD_ZERO_COL) || (nj <= SVD_ZERO_COL) ||
-                (fw_fabs(gamma) <= (IK_SVD_TOL * ni) * nj)) {
+            /* ||g|| <= SVD_ZERO_COL and |gamma| <= IK_SVD_TOL ||g_i|| ||g_j||, squared: no square
+             * root per pair (issue 15). In the scaled problem alpha, beta <= p and gamma^2 <= p^2,
+             * and the squared thresholds (>= 2e-63 in double, 2e-28 in float) are normal numbers. */
+            if ((alpha <= SVD_ZERO_COL2) || (beta <= SVD_ZERO_COL2) ||
+                ((gamma * gamma) <= ((IK_SVD_TOL * IK_SVD_TOL) * alpha) * beta)) {
                 continue; /* zero column or already orthogonal to within the tolerance */
             }
-            const fw_real t = jacobi_tan((beta - alpha) / (FW_R(2.0) * gamma));
+            const fw_real t = jacobi_tan(alpha, beta, gamma);
             const fw_real c = FW_R(1.0) / fw_sqrt(FW_R(1.0) + (t * t));
             const fw_real s = c * t;
             rotate_columns(G, p, i, j, c, s);
@@ -140,19 +150,16 @@ static fw_status_t svd_run(const fw_mat_t *A, uint32_t max_sweeps, bool full, ik
         return FW_ERR_ARG;
     }
     if (A == NULL) {
-        set_identity_sizes(out, 1u, 1u);
-        return FW_ERR_ARG;
+        return refuse(out, 1u, 1u, FW_ERR_ARG);
     }
-    set_identity_sizes(out, A->rows, A->cols);
-    out->full = true; /* the identities of the error returns are complete bases */
     if ((A->rows < 1u) || (A->rows > FW_MAT_MAX) || (A->cols < 1u) || (A->cols > FW_MAT_MAX)) {
-        return FW_ERR_SIZE;
+        return refuse(out, A->rows, A->cols, FW_ERR_SIZE);
     }
     if ((max_sweeps < 1u) || (max_sweeps > IK_SVD_MAX_SWEEPS)) {
-        return FW_ERR_ARG;
+        return refuse(out, A->rows, A->cols, FW_ERR_ARG);
     }
     if (!fw_mat_isfinite(A)) {
-        return FW_ERR_NANINF;
+        return refuse(out, A->rows, A->cols, FW_ERR_NANINF);
     }
     const uint32_t m = A->rows;
     const uint32_t n = A->cols;
@@ -163,8 +170,10 @@ static fw_status_t svd_run(const fw_mat_t *A, uint32_t max_sweeps, bool full, ik
         }
     }
     if (amax > (FW_REAL_MAX / FW_R(8.0))) {
-        return FW_ERR_RANGE;
+        return refuse(out, m, n, FW_ERR_RANGE);
     }
+    /* accepted: U and V are both written below (G zeroed, W the identity), not twice */
+    set_sizes(out, m, n);
     const bool tall = (m >= n);
     const uint32_t p = tall ? m : n; /* rows of G */
     const uint32_t k = tall ? n : m; /* columns of G */
@@ -197,7 +206,7 @@ static fw_status_t svd_run(const fw_mat_t *A, uint32_t max_sweeps, bool full, ik
     /* Left (m >= n) or right (m < n) singular vectors: g_c / s_c, completed to a basis (or,
      * thin with m < n, only the k right singular vectors: the other columns of V stay zero). */
     const bool thin = !full && !tall; /* U (m >= n) is always completed: ik_manip_dir uses it */
-    ik_complete_basis(G, p, k, thin ? k : p, out->s, SVD_ZERO_COL);
+    ik_complete_basis(G, p, k, thin ? k : p, out->s, SVD_ZERO_COL, converged);
     out->full = !thin;
     for (uint32_t c = 0u; c < k; c++) {
         out->s[c] *= amax;

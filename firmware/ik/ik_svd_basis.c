@@ -9,7 +9,9 @@
  *     on ties). Since sum_j ||(I - Q_c Q_c^T) e_j||^2 = p - c >= 1, that component has norm at
  *     least 1/sqrt(p) >= 0.37, so the completion is always well conditioned;
  * then orthogonalised against columns 0..c-1 twice (modified Gram-Schmidt with one
- * reorthogonalisation pass: "twice is enough", Parlett 1980 / Giraud et al. 2005) and normalised.
+ * reorthogonalisation pass: "twice is enough", Parlett 1980 / Giraud et al. 2005) and normalised;
+ * a singular vector of a converged Jacobi result once (issue 15: it is orthogonal to
+ * |cos| <= IK_SVD_TOL = 8 eps before, so one pass leaves rounding-level components only).
  * For a converged Jacobi result the first pass removes only rounding-level components (the
  * columns are orthogonal to IK_SVD_TOL already); a candidate that loses more than half its norm
  * (only possible after FW_ERR_NOCONV) is replaced by a canonical vector, so Q is orthonormal in
@@ -19,10 +21,10 @@
  */
 #include "ik_internal.h"
 
-/* v <- v - sum_{l < c} (q_l . v) q_l, twice (MGS2). Returns ||v|| afterwards. */
-static fw_real orthogonalise(const fw_mat_t *Q, uint32_t p, uint32_t c, fw_real v[FW_MAT_MAX])
+/* v <- v - sum_{l < c} (q_l . v) q_l, `passes` times (2: MGS2). Returns ||v|| afterwards. */
+static fw_real orthogonalise(const fw_mat_t *Q, uint32_t p, uint32_t c, fw_real v[FW_MAT_MAX], uint32_t passes)
 {
-    for (uint32_t pass = 0u; pass < 2u; pass++) {
+    for (uint32_t pass = 0u; (pass < passes) && (pass < 2u); pass++) {
         for (uint32_t l = 0u; l < c; l++) {
             fw_real d = FW_R(0.0);
             for (uint32_t r = 0u; r < p; r++) {
@@ -56,8 +58,11 @@ static uint32_t best_canonical(const fw_mat_t *Q, uint32_t p, uint32_t c)
 }
 
 void ik_complete_basis(fw_mat_t *Q, uint32_t p, uint32_t k, uint32_t cols, const fw_real *norm,
-                       fw_real zero_norm)
+                       fw_real zero_norm, bool converged)
 {
+    /* a converged Jacobi column is orthogonal to the others to |cos| <= IK_SVD_TOL already: one
+     * pass brings it to the rounding level; after FW_ERR_NOCONV, and for completion vectors, two */
+    const uint32_t passes_sv = converged ? 1u : 2u;
     const uint32_t last = (cols < p) ? cols : p;
     for (uint32_t c = 0u; c < last; c++) {
         fw_real v[FW_MAT_MAX] = {FW_R(0.0)};
@@ -66,14 +71,14 @@ void ik_complete_basis(fw_mat_t *Q, uint32_t p, uint32_t k, uint32_t cols, const
             for (uint32_t r = 0u; r < p; r++) {
                 v[r] = Q->a[r][c] / norm[c];
             }
-            len = orthogonalise(Q, p, c, v);
+            len = orthogonalise(Q, p, c, v, passes_sv);
         }
         if (!(len >= FW_R(0.5))) {
             for (uint32_t r = 0u; r < p; r++) {
                 v[r] = FW_R(0.0);
             }
             v[best_canonical(Q, p, c)] = FW_R(1.0);
-            len = orthogonalise(Q, p, c, v);
+            len = orthogonalise(Q, p, c, v, 2u);
         }
         for (uint32_t r = 0u; r < p; r++) {
             Q->a[r][c] = v[r] / len;

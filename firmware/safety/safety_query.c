@@ -15,22 +15,20 @@
  * How (issue 15), in three steps:
  *  1. Validation once per query: every active proxy and human capsule is checked (finite end
  *     points, finite non-negative radius, group in range) while it is packed into a structure
- *     of arrays (query_soa_t), not inside every pair.
- *  2. Distances of every pair (dist_lanes: one proxy against all human lanes, a fixed-length
- *     loop without calls over the arrays). Clamped closed form for the closest points of
+ *     of arrays (query_soa_t: the active human volumes in lanes 0..n-1), not inside every pair.
+ *  2. Distances of every pair (dist_lanes: one proxy against the active human lanes, two lanes
+ *     per iteration, no calls, no branches). Clamped closed form for the closest points of
  *     a1 + s d1 and a2 + t d2 with w = a1 - a2, a = d1.d1, b = d1.d2, e = d2.d2, c = d1.w,
- *     f = d2.w (Ericson, Real-Time Collision Detection, 5.1.9, written with clamps instead of
- *     branches):
- *         s0 = clamp(s_line, 0, 1),     s_line = -(w . (d2 x n)) / |n|^2,  n = d1 x d2
+ *     f = d2.w (Ericson, Real-Time Collision Detection, 5.1.9, with clamps instead of branches):
+ *         s0 = clamp((b f - c e) / max(a e - b^2, QUERY_NN_MIN), 0, 1)   line-line point
  *         t  = clamp((f + s0 b) / e, 0, 1)                      (0 when e = 0: a sphere)
  *         s  = clamp((t b - c) / a, 0, 1)                       (0 when a = 0)
  *         core = |w + s d1 - t d2|,  d = core - r1 - r2.
- *     s_line is the line-line stationary point from cross products (rounding ~eps/sin(angle),
- *     not the eps/sin^2 of (b f - c e)/(a e - b^2)); its one division is guarded by
- *     max(|n|^2, QUERY_NN_MIN): for (near-)parallel lines any s0 in [0,1] will do, because
- *     t is then the best t for s0 and s the best s for that t, and along parallel lines that
- *     two-step projection reaches the minimum distance. 1/a and 1/e are per capsule, not per
- *     pair. Only the distance is kept per pair.
+ *     The one division is guarded: for (near-)parallel segments (a e - b^2 ~ 0) any s0 in
+ *     [0, 1] will do, because t is then the best t for s0 and s the best s for that t, and for
+ *     parallel lines that two-step projection reaches the minimum distance; the error of s0 for
+ *     nearly parallel ones changes the distance only to second order (along the flat valley of
+ *     |w + s d1 - t d2|). 1/a and 1/e are per capsule, not per pair. Only the distance is kept.
  *  3. Witnesses only for the minima: the pair that wins each group (first strictly smaller
  *     distance in pair order, as before) is re-evaluated with safety_dist_capsule_capsule
  *     (safety_distance.c, the five-candidate routine): its witnesses, normal and distance are
