@@ -95,10 +95,11 @@ typedef struct {
 } smin_acc_t;
 
 /* exp(-z) for 0 <= z <= QUERY_SMIN_K, the only arguments the smooth minima need:
- * exp(-z) = 2^-k exp(r), k = nearest integer to z / ln 2 (<= 47), r = k ln 2 - z in
- * [-ln2/2, ln2/2] (ln 2 split in two so k ln2_hi is exact), exp(r) by its Taylor polynomial:
- * degree 12 in double (truncation < 2e-16 relative), 7 in float (< 2e-9), Horner; only IEEE
- * +, -, *, the table below and one float-to-integer conversion, so the float build gives the
+ * exp(-z) = 2^-(k / 32) exp(r), k = nearest integer to 32 z / ln 2 (<= 1478), r = k ln2/32 - z
+ * in [-ln2/64, ln2/64] (ln2/32 split in two so that k ln2_32_hi is exact),
+ * 2^-(k/32) = 2^-(k >> 5) 2^-((k & 31) / 32) from two tables, exp(r) by its Taylor polynomial:
+ * degree 6 in double (truncation < 4e-18 relative), 3 in float (< 6e-10), Horner. Only IEEE
+ * +, -, *, the tables and one float-to-integer conversion, so the float build gives the
  * target's bits. Relative error a few ulps: in the smooth minimum at most tau x 1e-15. */
 #define QUERY_EXP_TABLE 48u
 static const fw_real POW2_NEG[QUERY_EXP_TABLE] = {
@@ -111,35 +112,36 @@ static const fw_real POW2_NEG[QUERY_EXP_TABLE] = {
     FW_R(0x1p-36), FW_R(0x1p-37), FW_R(0x1p-38), FW_R(0x1p-39), FW_R(0x1p-40), FW_R(0x1p-41),
     FW_R(0x1p-42), FW_R(0x1p-43), FW_R(0x1p-44), FW_R(0x1p-45), FW_R(0x1p-46), FW_R(0x1p-47),
 };
+/* 2^(-j/32), j = 0..31, correctly rounded doubles (hex) */
+static const fw_real POW2_NEG32[32] = {
+    FW_R(0x1.0000000000000p+0), FW_R(0x1.f50765b6e4540p-1), FW_R(0x1.ea4afa2a490dap-1), FW_R(0x1.dfc97337b9b5fp-1),
+    FW_R(0x1.d5818dcfba487p-1), FW_R(0x1.cb720dcef9069p-1), FW_R(0x1.c199bdd85529cp-1), FW_R(0x1.b7f76f2fb5e47p-1),
+    FW_R(0x1.ae89f995ad3adp-1), FW_R(0x1.a5503b23e255dp-1), FW_R(0x1.9c49182a3f090p-1), FW_R(0x1.93737b0cdc5e5p-1),
+    FW_R(0x1.8ace5422aa0dbp-1), FW_R(0x1.82589994cce13p-1), FW_R(0x1.7a11473eb0187p-1), FW_R(0x1.71f75e8ec5f74p-1),
+    FW_R(0x1.6a09e667f3bcdp-1), FW_R(0x1.6247eb03a5585p-1), FW_R(0x1.5ab07dd485429p-1), FW_R(0x1.5342b569d4f82p-1),
+    FW_R(0x1.4bfdad5362a27p-1), FW_R(0x1.44e086061892dp-1), FW_R(0x1.3dea64c123422p-1), FW_R(0x1.371a7373aa9cbp-1),
+    FW_R(0x1.306fe0a31b715p-1), FW_R(0x1.29e9df51fdee1p-1), FW_R(0x1.2387a6e756238p-1), FW_R(0x1.1d4873168b9aap-1),
+    FW_R(0x1.172b83c7d517bp-1), FW_R(0x1.11301d0125b51p-1), FW_R(0x1.0b5586cf9890fp-1), FW_R(0x1.059b0d3158574p-1),
+};
 
 static fw_real exp_neg(fw_real z)
 {
-    const fw_real INV_LN2 = FW_R(1.44269504088896338700);
+    const fw_real INV_LN2_32 = FW_R(46.16624130844683); /* 32 / ln 2 */
 #ifdef FW_REAL_FLOAT
-    const fw_real LN2_HI = FW_R(0.69287109375);          /* 11 significant bits */
-    const fw_real LN2_LO = FW_R(2.76086822850629687e-4);
+    const fw_real LN2_32_HI = FW_R(0x1.62ep-6); /* 12 significant bits */
+    const fw_real LN2_32_LO = FW_R(9.983182795409192e-07);
 #else
-    const fw_real LN2_HI = FW_R(6.93147180369123816490e-01); /* fdlibm's split */
-    const fw_real LN2_LO = FW_R(1.90821492927058770002e-10);
+    const fw_real LN2_32_HI = FW_R(0x1.62e42fefa38p-6); /* 42 significant bits */
+    const fw_real LN2_32_LO = FW_R(1.718100943346366e-15);
 #endif
-    const uint32_t k0 = (uint32_t)((z * INV_LN2) + FW_R(0.5)); /* z >= 0: truncation = floor */
-    const uint32_t k = (k0 < QUERY_EXP_TABLE) ? k0 : (QUERY_EXP_TABLE - 1u);
+    const uint32_t k0 = (uint32_t)((z * INV_LN2_32) + FW_R(0.5)); /* z >= 0: truncation = floor */
+    const uint32_t k = (k0 < (32u * QUERY_EXP_TABLE)) ? k0 : ((32u * QUERY_EXP_TABLE) - 1u);
     const fw_real kf = (fw_real)k;
-    const fw_real r = ((kf * LN2_HI) - z) + (kf * LN2_LO);
+    const fw_real r = ((kf * LN2_32_HI) - z) + (kf * LN2_32_LO);
 #ifdef FW_REAL_FLOAT
-    fw_real p = FW_R(1.0) / FW_R(5040.0);
-    p = (p * r) + (FW_R(1.0) / FW_R(720.0));
-    p = (p * r) + (FW_R(1.0) / FW_R(120.0));
-    p = (p * r) + (FW_R(1.0) / FW_R(24.0));
-    p = (p * r) + (FW_R(1.0) / FW_R(6.0));
+    fw_real p = FW_R(1.0) / FW_R(6.0);
 #else
-    fw_real p = FW_R(1.0) / FW_R(479001600.0);
-    p = (p * r) + (FW_R(1.0) / FW_R(39916800.0));
-    p = (p * r) + (FW_R(1.0) / FW_R(3628800.0));
-    p = (p * r) + (FW_R(1.0) / FW_R(362880.0));
-    p = (p * r) + (FW_R(1.0) / FW_R(40320.0));
-    p = (p * r) + (FW_R(1.0) / FW_R(5040.0));
-    p = (p * r) + (FW_R(1.0) / FW_R(720.0));
+    fw_real p = FW_R(1.0) / FW_R(720.0);
     p = (p * r) + (FW_R(1.0) / FW_R(120.0));
     p = (p * r) + (FW_R(1.0) / FW_R(24.0));
     p = (p * r) + (FW_R(1.0) / FW_R(6.0));
@@ -147,7 +149,7 @@ static fw_real exp_neg(fw_real z)
     p = (p * r) + FW_R(0.5);
     p = (p * r) + FW_R(1.0);
     p = (p * r) + FW_R(1.0);
-    return p * POW2_NEG[k];
+    return (p * POW2_NEG32[k & 31u]) * POW2_NEG[k >> 5u];
 }
 
 static void smin_add(smin_acc_t *acc, fw_real x, fw_real inv_tau)
