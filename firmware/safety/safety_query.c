@@ -361,23 +361,23 @@ static fw_real smin_value(const smin_acc_t *a, fw_real tau)
     return (a->n == 0u) ? SAFETY_D_FAR : (a->m - tau * fw_log(a->sum));
 }
 
-/* Global smooth minimum from the group sums: S = sum_g S_g exp(-(m_g - m) / tau). */
+/* Global smooth minimum from the group sums: S = sum_g S_g exp(-(m_g - m) / tau), m = m_g* the
+ * smallest group minimum (its own term is S_g* >= 1, so S >= 1). */
 static fw_real smin_global(const smin_acc_t grp[SAFETY_NUM_GROUPS], fw_real tau, fw_real inv_tau)
 {
-    bool any = false;
-    fw_real m = FW_R(0.0);
+    uint32_t gm = SAFETY_NUM_GROUPS;
     for (uint32_t g = 0u; g < SAFETY_NUM_GROUPS; g++) {
-        if ((grp[g].n > 0u) && (!any || (grp[g].m < m))) {
-            m = grp[g].m;
-            any = true;
+        if ((grp[g].n > 0u) && ((gm == SAFETY_NUM_GROUPS) || (grp[g].m < grp[gm].m))) {
+            gm = g;
         }
     }
-    if (!any) {
+    if (gm == SAFETY_NUM_GROUPS) {
         return SAFETY_D_FAR;
     }
-    fw_real sum = FW_R(0.0);
+    const fw_real m = grp[gm].m;
+    fw_real sum = grp[gm].sum;
     for (uint32_t g = 0u; g < SAFETY_NUM_GROUPS; g++) {
-        if (grp[g].n > 0u) {
+        if ((g != gm) && (grp[g].n > 0u)) {
             const fw_real z = (grp[g].m - m) * inv_tau;
             if (z <= QUERY_SMIN_K) {
                 sum += (z > FW_R(0.0)) ? (grp[g].sum * exp_neg(z)) : grp[g].sum;
