@@ -10,6 +10,9 @@
 // safety_dist_query call (the real query's shape: 14 proxies, 9 human volumes, witnesses of
 // the group minima, smooth minima). The same pairs go through
 //   - the firmware's query: per pair = one query's time / 126 (everything it does per tick);
+//   - the query's per-pair distance alone, safety_dist_capsule_lanes (one robot capsule against
+//     the 9 human ones per call, packing and validation of the 9 included): per pair = time / 9,
+//     distance only, as fcl::distance without nearest points;
 //   - the firmware's single-pair routine safety_dist_capsule_capsule (five candidates and the
 //     witnesses, the routine the query keeps for the minima);
 //   - FCL 0.7 (Debian libfcl-dev): fcl::distance on two CollisionObjectd holding
@@ -183,9 +186,23 @@ int cmd_run(int reps, uint64_t seed)
         qdiff = std::max(qdiff, std::fabs(m - o.min.d));
     }
     std::printf("query_vs_pairs.max_abs_diff=%.3e\n", qdiff);
+    double ldiff = 0.0;
+    for (const Scene &s : sc) {
+        for (int k = 0; k < NR; k++) {
+            fw_real dl[NH];
+            (void)safety_dist_capsule_lanes(&s.rob.cap[k], 0.0, s.hum, dl);
+            for (int c = 0; c < NH; c++) {
+                safety_dist_t d;
+                (void)safety_dist_capsule_capsule(s.rob.cap[k].a, s.rob.cap[k].b, s.rob.cap[k].radius, s.hum[c].a,
+                                                  s.hum[c].b, s.hum[c].radius, &d);
+                ldiff = std::max(ldiff, std::fabs(static_cast<double>(dl[c] - d.d)));
+            }
+        }
+    }
+    std::printf("lanes_vs_pairs.max_abs_diff=%.3e\n", ldiff);
 
     // Timing, interleaved per scene in each round: query, single pairs, FCL x2 x (nearest off/on).
-    std::vector<double> t_query, t_single, t_fcl[2][2];
+    std::vector<double> t_query, t_lanes, t_single, t_fcl[2][2];
     for (int rep = 0; rep < reps; rep++) {
         for (int i = 0; i < N_SCENES; i++) {
             safety_dist_out_t o;
@@ -195,6 +212,16 @@ int cmd_run(int reps, uint64_t seed)
             g_sink = o.min.d;
             t_query.push_back(static_cast<double>(t1 - t0) / (NR * NH));
             double acc = 0.0;
+            t0 = bench_now_ns();
+            for (int k = 0; k < NR; k++) {
+                fw_real dl[NH];
+                (void)safety_dist_capsule_lanes(&sc[i].rob.cap[k], 0.0, sc[i].hum, dl);
+                acc += dl[0];
+            }
+            t1 = bench_now_ns();
+            g_sink = acc;
+            t_lanes.push_back(static_cast<double>(t1 - t0) / (NR * NH));
+            acc = 0.0;
             t0 = bench_now_ns();
             for (int k = 0; k < NR; k++) {
                 for (int c = 0; c < NH; c++) {
@@ -228,6 +255,7 @@ int cmd_run(int reps, uint64_t seed)
         }
     }
     print_stats("pair_query_ns", stats(t_query));
+    print_stats("pair_lanes_ns", stats(t_lanes));
     print_stats("pair_single_ns", stats(t_single));
     for (int s = 0; s < 2; s++) {
         char key[64];

@@ -353,7 +353,9 @@ def section_query(doc, q):
         "2 m cube, radii 0.03-0.15 m). The same pairs, in the same run, interleaved scene by scene over "
         f"{q.get('reps')} rounds: the firmware's query (`safety_dist_query` on the scene, per pair = its time / 126: "
         "everything the query does, the witnesses of the group minima and the smooth minima included); the "
-        "firmware's single-pair routine `safety_dist_capsule_capsule` (five candidates and witnesses, what the "
+        "query's per-pair distance alone, `safety_dist_capsule_lanes` (one robot capsule against the scene's 9 human "
+        "capsules per call, their packing and validation included, distance only like `fcl::distance` without nearest "
+        "points); the firmware's single-pair routine `safety_dist_capsule_capsule` (five candidates and witnesses, what the "
         f"query keeps for the minima); FCL {q.get('fcl_version')} (Debian libfcl-dev, what MoveIt uses): "
         "`fcl::distance` on two `CollisionObjectd` holding `fcl::Capsuled` (built once; the call timed, its "
         "result cleared), `DistanceRequestd` with `GST_LIBCCD` and with `GST_INDEP`, without and with nearest "
@@ -362,6 +364,7 @@ def section_query(doc, q):
     base = num(q, "pair_query_ns.median")
     rows = []
     for key, label in (("pair_query_ns", "firmware: the query, per pair"),
+                       ("pair_lanes_ns", "firmware: safety_dist_capsule_lanes (the query's distance alone, 9 per call)"),
                        ("pair_single_ns", "firmware: safety_dist_capsule_capsule (with witnesses)"),
                        ("pair_fcl_libccd_ns", "FCL fcl::distance, GST_LIBCCD"),
                        ("pair_fcl_indep_ns", "FCL fcl::distance, GST_INDEP"),
@@ -373,7 +376,8 @@ def section_query(doc, q):
     doc.table(["per capsule pair (ns)", "median", "p99", "min", "time / the query's"], rows)
     doc(f"Agreement on the {q.get('separated_pairs')} pairs that do not overlap: max |d_FCL - d_firmware| = "
         f"{q.get('fcl_libccd.max_abs_diff')} m (GST_LIBCCD), {q.get('fcl_indep.max_abs_diff')} m (GST_INDEP); the "
-        f"query's minimum equals the pair-by-pair minimum to {q.get('query_vs_pairs.max_abs_diff')} m.")
+        f"query's minimum equals the pair-by-pair minimum to {q.get('query_vs_pairs.max_abs_diff')} m and "
+        f"`safety_dist_capsule_lanes` the single-pair routine to {q.get('lanes_vs_pairs.max_abs_diff')} m.")
     doc()
     doc(f"The whole query per call ({q.get('query_calls')} calls each, interleaved): random postures with a person in "
         f"front of the table (112 pairs) {us(num(q, 'query_s4_ns.median'))} us median "

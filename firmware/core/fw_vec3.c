@@ -15,14 +15,27 @@ fw_mat3_t fw_m3_identity(void)
     return r;
 }
 
+/* r = a b into *r (r may not alias a or b): each entry a_i0 b_0j + a_i1 b_1j + a_i2 b_2j, summed
+ * left to right as always (the same bits), written out so that the compiler keeps the nine
+ * entries in registers instead of looping through memory (issue 15: two FKs and the proxies'
+ * link frames per tick go through here). */
+static void m3_mul_into(const fw_mat3_t *a, const fw_mat3_t *b, fw_mat3_t *r)
+{
+    const fw_real b00 = b->m[0][0], b01 = b->m[0][1], b02 = b->m[0][2];
+    const fw_real b10 = b->m[1][0], b11 = b->m[1][1], b12 = b->m[1][2];
+    const fw_real b20 = b->m[2][0], b21 = b->m[2][1], b22 = b->m[2][2];
+    for (int i = 0; i < 3; i++) {
+        const fw_real ai0 = a->m[i][0], ai1 = a->m[i][1], ai2 = a->m[i][2];
+        r->m[i][0] = ai0 * b00 + ai1 * b10 + ai2 * b20;
+        r->m[i][1] = ai0 * b01 + ai1 * b11 + ai2 * b21;
+        r->m[i][2] = ai0 * b02 + ai1 * b12 + ai2 * b22;
+    }
+}
+
 fw_mat3_t fw_m3_mul(const fw_mat3_t *a, const fw_mat3_t *b)
 {
     fw_mat3_t r;
-    for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++) {
-            r.m[i][j] = a->m[i][0] * b->m[0][j] + a->m[i][1] * b->m[1][j] + a->m[i][2] * b->m[2][j];
-        }
-    }
+    m3_mul_into(a, b, &r);
     return r;
 }
 
@@ -88,7 +101,11 @@ fw_real fw_m3_trace(const fw_mat3_t *a) { return a->m[0][0] + a->m[1][1] + a->m[
 
 bool fw_m3_isfinite(const fw_mat3_t *a)
 {
-    return fw_all_finite(a->m[0], 3u) && fw_all_finite(a->m[1], 3u) && fw_all_finite(a->m[2], 3u);
+    fw_real z = FW_R(0.0); /* +0 while every entry is finite (x - x), NaN otherwise */
+    for (int i = 0; i < 3; i++) {
+        z += ((a->m[i][0] - a->m[i][0]) + (a->m[i][1] - a->m[i][1])) + (a->m[i][2] - a->m[i][2]);
+    }
+    return z == FW_R(0.0);
 }
 
 fw_tf_t fw_tf_identity(void)
@@ -102,8 +119,12 @@ fw_tf_t fw_tf_identity(void)
 fw_tf_t fw_tf_mul(const fw_tf_t *a_b, const fw_tf_t *b_c)
 {
     fw_tf_t a_c;
-    a_c.R = fw_m3_mul(&a_b->R, &b_c->R);
-    a_c.p = fw_v3_add(fw_m3_apply(&a_b->R, b_c->p), a_b->p);
+    m3_mul_into(&a_b->R, &b_c->R, &a_c.R);
+    const fw_mat3_t *R = &a_b->R;
+    const fw_vec3_t x = b_c->p;
+    a_c.p = fw_v3((R->m[0][0] * x.v[0] + R->m[0][1] * x.v[1] + R->m[0][2] * x.v[2]) + a_b->p.v[0],
+                  (R->m[1][0] * x.v[0] + R->m[1][1] * x.v[1] + R->m[1][2] * x.v[2]) + a_b->p.v[1],
+                  (R->m[2][0] * x.v[0] + R->m[2][1] * x.v[1] + R->m[2][2] * x.v[2]) + a_b->p.v[2]);
     return a_c;
 }
 

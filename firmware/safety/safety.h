@@ -260,6 +260,13 @@ typedef struct {
 } safety_dist_out_t;
 
 void safety_dist_cfg_default(safety_dist_cfg_t *cfg);
+/* The query's per-pair distance (safety_query.c, step 2): signed surface distances [m] of the
+ * capsule c1 (radius + pad1) to each active capsule of c2 (d[c] = 0 for inactive slots), no
+ * witnesses; equal to safety_dist_capsule_capsule's d within rounding (tests/safety). On
+ * non-finite input FW_ERR_NANINF, on a negative radius FW_ERR_ARG, and d = 0 everywhere. */
+fw_status_t safety_dist_capsule_lanes(const safety_capsule_t *c1, fw_real pad1,
+                                      const safety_capsule_t c2[SAFETY_NUM_HUMAN_CAPSULES],
+                                      fw_real d[SAFETY_NUM_HUMAN_CAPSULES]);
 /* Every active proxy against every active human capsule (all pairs, not just Table 2.1's:
  * the likely pairs are not the only possible ones). On error: min.d = 0, invalid witnesses. */
 fw_status_t safety_dist_query(const safety_dist_cfg_t *cfg, const safety_robot_caps_t *robot,

@@ -331,6 +331,38 @@ static void dist_lanes(const query_proxy_t *prox, const query_soa_t *h, fw_real 
     }
 }
 
+fw_status_t safety_dist_capsule_lanes(const safety_capsule_t *c1, fw_real pad1,
+                                      const safety_capsule_t c2[SAFETY_NUM_HUMAN_CAPSULES], fw_real d[SAFETY_NUM_HUMAN_CAPSULES])
+{
+    FW_CHECK((c1 != NULL) && (c2 != NULL) && (d != NULL), FW_ERR_ARG);
+    for (uint32_t c = 0u; c < SAFETY_NUM_HUMAN_CAPSULES; c++) {
+        d[c] = FW_R(0.0);
+    }
+    query_soa_t h;
+    fw_status_t st = pack_human(c2, &h);
+    const fw_real r1 = c1->radius + pad1;
+    const fw_status_t s1 = capsule_check(c1, r1);
+    st = (s1 != FW_OK) ? s1 : st;
+    if (st != FW_OK) {
+        return st;
+    }
+    const query_proxy_t p = pack_proxy(c1, r1);
+    fw_real dl[QUERY_LANES];
+    dist_lanes(&p, &h, dl);
+    fw_real bad = FW_R(0.0);
+    for (uint32_t l = 0u; l < h.n_active; l++) {
+        d[h.cap[l]] = dl[l];
+        bad += dl[l] - dl[l];
+    }
+    if (!(bad == FW_R(0.0))) {
+        for (uint32_t c = 0u; c < SAFETY_NUM_HUMAN_CAPSULES; c++) {
+            d[c] = FW_R(0.0);
+        }
+        return FW_ERR_NANINF;
+    }
+    return FW_OK;
+}
+
 /* Step 3: the witnesses of the pair (k, c) from the five-candidate routine. */
 static fw_status_t witness_pair(const safety_robot_caps_t *robot, fw_real rho_r,
                                 const safety_capsule_t human[SAFETY_NUM_HUMAN_CAPSULES],

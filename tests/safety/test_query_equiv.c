@@ -368,6 +368,56 @@ static void test_the_smooth_minimum_cutoff_stays_within_its_bound(void **state)
     printf("    cut-off: largest |smin - full sum| %.3g m (bound %.3g m)\n", worst, bound_used);
 }
 
+/* The public per-pair kernel equals the previous five-candidate routine's distance, and refuses
+ * bad input like it (NaN: FW_ERR_NANINF, negative radius: FW_ERR_ARG, d = 0). */
+static void test_the_lane_kernel_matches_the_pair_routine(void **state)
+{
+    (void)state;
+    test_rng_t rng;
+    test_rng_seed(&rng, 99u);
+    double worst = 0.0;
+    for (int it = 0; it < 100000; it++) {
+        safety_robot_caps_t rob;
+        safety_capsule_t hum[SAFETY_NUM_HUMAN_CAPSULES];
+        random_scene(&rng, &rob, hum);
+        const fw_real pad = (it % 2) ? FW_R(0.02) : FW_R(0.0);
+        fw_real d[SAFETY_NUM_HUMAN_CAPSULES];
+        assert_int_equal(safety_dist_capsule_lanes(&rob.cap[0], pad, hum, d), FW_OK);
+        for (uint32_t c = 0; c < SAFETY_NUM_HUMAN_CAPSULES; c++) {
+            if (!hum[c].active) {
+                assert_true(d[c] == FW_R(0.0));
+                continue;
+            }
+            safety_dist_t r;
+            assert_int_equal(ref_dist_capsule_capsule(rob.cap[0].a, rob.cap[0].b, rob.cap[0].radius + pad, hum[c].a,
+                                                      hum[c].b, hum[c].radius, &r), FW_OK);
+            const double diff = fabs((double)d[c] - (double)r.d);
+            worst = fmax(worst, diff);
+            if (!(diff <= TOL_EQ)) {
+                fail_msg("scene %d capsule %u: lanes %.17g, reference %.17g", it, c, (double)d[c], (double)r.d);
+            }
+        }
+    }
+    printf("    lane kernel vs the five-candidate routine: largest |diff| %.3g m\n", worst);
+    safety_capsule_t one = {fw_v3(FW_R(0.0), FW_R(0.0), FW_R(0.0)), fw_v3(FW_R(0.1), FW_R(0.0), FW_R(0.0)), FW_R(0.1), true};
+    safety_capsule_t hum[SAFETY_NUM_HUMAN_CAPSULES];
+    for (uint32_t c = 0; c < SAFETY_NUM_HUMAN_CAPSULES; c++) {
+        hum[c] = one;
+        hum[c].a.v[2] = FW_R(1.0);
+        hum[c].b.v[2] = FW_R(1.0);
+    }
+    fw_real d[SAFETY_NUM_HUMAN_CAPSULES];
+    hum[4].b.v[1] = (fw_real)NAN;
+    assert_int_equal(safety_dist_capsule_lanes(&one, FW_R(0.0), hum, d), FW_ERR_NANINF);
+    assert_true(d[0] == FW_R(0.0) && d[8] == FW_R(0.0));
+    hum[4].b.v[1] = FW_R(0.0);
+    hum[4].radius = FW_R(-0.1);
+    assert_int_equal(safety_dist_capsule_lanes(&one, FW_R(0.0), hum, d), FW_ERR_ARG);
+    hum[4].radius = FW_R(0.1);
+    assert_int_equal(safety_dist_capsule_lanes(&one, FW_R(0.0), hum, d), FW_OK);
+    assert_close(d[0], 1.0 - 0.2, TOL(1e-15, 1e-6));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -375,6 +425,7 @@ int main(void)
         cmocka_unit_test(test_the_adversarial_set_puts_every_proxy_within_5_cm),
         cmocka_unit_test(test_committed_scenarios_match_the_previous_query),
         cmocka_unit_test(test_the_smooth_minimum_cutoff_stays_within_its_bound),
+        cmocka_unit_test(test_the_lane_kernel_matches_the_pair_routine),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
