@@ -131,7 +131,12 @@ fw_status_t ik_leak_clamp(const fw_mat_t *J, const fw_mat_t *N, const fw_vec_t *
         for (uint32_t i = 0u; i < n; i++) {
             qdot_sec->v[i] = beta * proj.v[i];
         }
-        st = ik_leak(J, qdot_sec, &leak_post);
+        if (beta == FW_R(1.0)) {
+            leak_post = info->leak_proj; /* 1 x proj is proj bit for bit: the same leak, not remeasured */
+            st = FW_OK;
+        } else {
+            st = ik_leak(J, qdot_sec, &leak_post);
+        }
         ok = (st == FW_OK) && (leak_post <= thr);
         if (!ok) {
             beta *= FW_R(0.5); /* rounding left it above thr: halve and re-measure */

@@ -95,7 +95,9 @@ fw_status_t safety_proxies_pose(const safety_proxy_cfg_t *cfg, const fw_tf_t *T_
 {
     FW_CHECK((cfg != NULL) && (T_W_B != NULL) && (f != NULL) && (out != NULL), FW_ERR_ARG);
     out->n = 0u;
-    for (uint32_t i = 0u; i < SAFETY_MAX_PROXIES; i++) {
+    const fw_status_t st = safety_proxy_cfg_check(cfg);
+    /* the slots this call does not fill (all of them on error) are cleared: inactive */
+    for (uint32_t i = (st == FW_OK) ? cfg->n : 0u; i < SAFETY_MAX_PROXIES; i++) {
         out->cap[i].a = fw_v3_zero();
         out->cap[i].b = fw_v3_zero();
         out->cap[i].radius = FW_R(0.0);
@@ -103,7 +105,6 @@ fw_status_t safety_proxies_pose(const safety_proxy_cfg_t *cfg, const fw_tf_t *T_
         out->link[i] = 0u;
         out->group[i] = 0u;
     }
-    const fw_status_t st = safety_proxy_cfg_check(cfg);
     if (st != FW_OK) {
         return st;
     }
