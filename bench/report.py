@@ -106,11 +106,13 @@ def misses(doc, host, adv, eig, ins, tgt, q, hs):
             txt += (f" In instructions the tick is {med:.0f} (callgrind median; {ins_ipns(host, med)}); where they go: " +
                     ", ".join(rows) + ". The distance query is no longer 70 % of the tick but still the largest item: "
                     "126 segment-pair distances (14 proxies x 9 lanes, 112 of them active with the default 8 human "
-                    "volumes), one exp per pair for the smooth minima and the three witness evaluations; at about "
-                    "2 us on this host it is within the 2-4 us physical scale of the issue, but the other stages add "
-                    "up to more than 5 us together with it. The two FK evaluations (the controller's and the safety "
-                    "path's own on the measured q, by design) and the task stage are in firmware/kin, firmware/ctrl "
-                    "and firmware/traj, outside this change (see the report to the lead).")
+                    "volumes), one exp per pair for the smooth minima and the three witness evaluations" +
+                    (f" ({us(q['query_s4_ns'])} us per call alone, section 2b)" if q else "") +
+                    ". Everything else together is still more than 5 us: the two FK evaluations (the "
+                    "controller's on the reference and the safety path's own on the measured q, by design), the "
+                    "SVD, repulsion and S_p, and the task stage, in part in firmware/kin, firmware/ctrl and "
+                    "firmware/traj, outside this change. The host build is -O2 without -march (SSE2: two doubles "
+                    "per vector operation) on a shared 2-core VM.")
         doc(txt)
     if host and host["fp999"] > TARGETS["p999_ns"]:
         any_miss = True

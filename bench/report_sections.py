@@ -371,6 +371,9 @@ def section_query(doc, q):
                        ("pair_fcl_libccd_points_ns", "FCL, GST_LIBCCD, nearest points"),
                        ("pair_fcl_indep_points_ns", "FCL, GST_INDEP, nearest points")):
         med = num(q, f"{key}.median")
+        if med is None:
+            rows.append([label, "not measured", "", "", ""])
+            continue
         rows.append([label, f"{med:.1f}", f"{num(q, key + '.p99', 0):.1f}", f"{num(q, key + '.min', 0):.1f}",
                      f"{med / base:.1f}x" if (med and base) else ""])
     doc.table(["per capsule pair (ns)", "median", "p99", "min", "time / the query's"], rows)
@@ -443,7 +446,12 @@ def section_before_after(doc, base, host, adv, ins, ins_adv, tgt, eig, q, hs):
     row("capsule pair, FCL", base["pair_fcl_ns"], q["fcl_ns"]["libccd"] if q else None, "ns", "{:.0f}")
     row("lockstep real-time factor", base["rtf"], num(hs, "rtf"), "x", higher_better=True)
     doc.table(["", "before", "after", "unit", "change"], rows)
-    doc(f"({base['pair_note']}.)")
+    cal = ""
+    if q and q["fcl_ns"]["libccd"]:
+        cal = (f" FCL's own time per pair went from {base['pair_fcl_ns']} to {q['fcl_ns']['libccd']:.0f} ns between the "
+               "two runs without any change to it: that factor is the machine (CPU clock, load, cache state), not "
+               "the firmware, and applies roughly to every time in the table.")
+    doc(f"({base['pair_note']}.){cal} The instruction counts do not depend on the machine.")
     doc()
 
 
