@@ -79,7 +79,7 @@ def summary_rows(host, adv, eig, ins, ins_adv, tgt, q, hs):
     return rows
 
 
-def misses(doc, host, adv, eig, ins, tgt, q, hs):
+def misses(doc, host, adv, eig, ins, ins_adv, tgt, q, hs):
     doc("## Where a target is missed, and why")
     doc()
     any_miss = False
@@ -114,11 +114,15 @@ def misses(doc, host, adv, eig, ins, tgt, q, hs):
                     "firmware/traj, outside this change. The host build is -O2 without -march (SSE2: two doubles "
                     "per vector operation) on a shared 2-core VM.")
         doc(txt)
-    if host and host["fp999"] > TARGETS["p999_ns"]:
+    worst_p = max(host["fp999"], adv["fp999"]) if (host and adv) else (host["fp999"] if host else None)
+    if worst_p is not None and worst_p > TARGETS["p999_ns"]:
         any_miss = True
-        doc(f"- **Per-tick min-of-two p99.9 {us(host['fp999'])} us vs 10 us.** The slowest filtered ticks are listed "
-            "in section 1; with the median above 5 us on a 2-core VM shared with other builds, preemption that hits "
-            "both passes of a tick still reaches the tail.")
+        doc(f"- **Per-tick min-of-two p99.9 {us(host['fp999'])} us (S4), {us(adv['fp999']) if adv else 'n/a'} us "
+            "(adversarial) vs 10 us.** The work per tick varies by a few percent only (sections 3 and 3b: the "
+            "instruction counts of the regular ticks); the filtered medians are "
+            f"{us(host['fmedian'])} and {us(adv['fmedian']) if adv else 'n/a'} us. The tail above that is ticks "
+            "slowed in both passes (the slowest are listed in sections 1 and 1b), on a 2-core VM shared with "
+            "other builds, and the median itself is above 5 us.")
     if eig and (eig["r3"] < TARGETS["eigen_ratio"] or eig["r6"] < TARGETS["eigen_ratio"]):
         any_miss = True
         doc(f"- **Eigen ratio {eig['r3']:.2f}x (3x7) / {eig['r6']:.2f}x (6x7) vs 1.5x.** FK + Jacobian "
@@ -127,21 +131,34 @@ def misses(doc, host, adv, eig, ins, tgt, q, hs):
         lo = min(v for v in q["ratio"].values() if v is not None)
         if lo < TARGETS["fcl_ratio"]:
             any_miss = True
+            lanes = q.get("lanes_ns")
             doc(f"- **Capsule-capsule distance {lo:.2f}x FCL's vs 8x.** The query's {q['pair_ns']:.1f} ns per pair "
                 "include everything it does per pair and per call (validation, the smooth-minimum exp, the group and "
-                "capsule minima, three witness evaluations with the five-candidate routine); the clamped closed form "
-                "itself is about half of it. FCL's capsule-capsule case is itself a closed form (no GJK), about "
+                "capsule minima, three witness evaluations with the five-candidate routine); the distance alone "
+                f"(`safety_dist_capsule_lanes`) is {lanes:.1f} ns per pair, with the packing and validation of the 9 "
+                "human capsules in every call. FCL's capsule-capsule case is itself a closed form (no GJK), "
                 f"{q['fcl_ns']['libccd']:.0f} ns with its collision-object dispatch. The host build has no -march: "
-                "two doubles per SSE2 operation, and the selects of the three clamps compile to compare/and/andnot/or "
-                "sequences.")
+                "two doubles per SSE2 operation (about 200 instructions per two lanes: 16 xmm registers do not hold "
+                "the proxy's 9 broadcast values and the temporaries, and the three clamps compile to "
+                "compare/and/andnot/or selects), so the kernel is at about 4x, not 8x.")
     if tgt and tgt["n"] > TARGETS["target_insns"]:
         any_miss = True
         doc(f"- **Target {tgt['n']} instructions per tick vs 75,000 ({tgt['n'] / TARGETS['target_insns']:.2f}x).**")
-    if ins and ins["ratio"] > TARGETS["insn_ratio"]:
-        any_miss = True
-        t = ins["tmax"]
-        doc(f"- **Instruction max/min {ins['ratio']:.3f} vs 1.2.** The max path is `{t['name']}` "
-            f"(mode {t['info'].get('mode')}, sweeps {t['info'].get('sweeps')}): see section 3.")
+    if ins:
+        allt = ins["totals"] + (ins_adv["totals"] if ins_adv else [])
+        st = ins["steady"] + (ins_adv["steady"] if ins_adv else [])
+        ratio = max(allt) / min(allt)
+        if ratio > TARGETS["insn_ratio"]:
+            any_miss = True
+            t = max([ins["tmax"]] + ([ins_adv["tmax"]] if ins_adv else []), key=lambda x: x["total"])
+            doc(f"- **Instruction max/min {ratio:.3f} vs 1.2 (host callgrind, both sets).** The max is the start "
+                f"tick `{t['name']}` of an episode ({t['total']} instructions: stages kin {t['stages']['kin']}, "
+                f"safety {t['stages']['safety']}, task {t['stages']['task']}, ik {t['stages']['ik']}, rest "
+                f"{t['stages']['glue']}): on its first tick `fw_ctrl_tick` latches the reference configuration "
+                "with an extra `kin_fk` and plans the LSPB move (`ctrl_task_start` -> `traj_lspb_init`), about "
+                "7,000 instructions that every regular tick is now small enough to feel (firmware/ctrl and "
+                f"firmware/traj, outside this change). Without the start ticks the ratio is {max(st) / min(st):.3f} "
+                "over both sets; the target build's ratio over both images is in section 4.")
     if hs.get("status") == "measured" and float(hs.get("rtf", 0)) < TARGETS["rtf"]:
         any_miss = True
         doc(f"- **Lockstep real-time factor {hs.get('rtf')} vs 10.** The factor covers the whole loop (ODE step, LCM "
@@ -210,7 +227,7 @@ def cmd_results(d, out):
     doc("## Summary against the targets")
     doc()
     doc.table(["target", "measured", "verdict"], summary_rows(host, adv, eig, ins, ins_adv, tgt, q, hs))
-    misses(doc, host, adv, eig, ins, tgt, q, hs)
+    misses(doc, host, adv, eig, ins, ins_adv, tgt, q, hs)
     doc.lines.extend(body.lines)
     doc("## Reproduce")
     doc()

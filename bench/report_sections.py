@@ -394,6 +394,7 @@ def section_query(doc, q):
         f = num(q, f"pair_fcl_{s}_ns.median")
         r[s] = (f / base) if (f and base) else None
     return {"ratio": r, "pair_ns": base, "single_ns": num(q, "pair_single_ns.median"),
+            "lanes_ns": num(q, "pair_lanes_ns.median"),
             "fcl_ns": {s: num(q, f"pair_fcl_{s}_ns.median") for s in ("libccd", "indep")},
             "query_s4_ns": num(q, "query_s4_ns.median"), "query_adv_ns": num(q, "query_adv_ns.median")}
 

@@ -152,6 +152,10 @@ static fw_real exp_neg(fw_real z)
     return (p * POW2_NEG32[k & 31u]) * POW2_NEG[k >> 5u];
 }
 
+/* One term into a group's sum. The exp is evaluated for every pair, also when its term is dropped
+ * (z > K, argument clamped to K): the same work whatever the distances, so the query's cost does
+ * not depend on how many pairs are near the minimum (issue 15: a static budget and max/min per
+ * tick); the value is that of skipping the term. */
 static void smin_add(smin_acc_t *acc, fw_real x, fw_real inv_tau)
 {
     if (acc->n == 0u) {
@@ -159,13 +163,13 @@ static void smin_add(smin_acc_t *acc, fw_real x, fw_real inv_tau)
         acc->sum = FW_R(1.0);
     } else if (x < acc->m) {
         const fw_real z = (acc->m - x) * inv_tau;
-        acc->sum = (z > QUERY_SMIN_K) ? FW_R(1.0) : ((acc->sum * exp_neg(z)) + FW_R(1.0));
+        const fw_real e = exp_neg(fw_min(z, QUERY_SMIN_K));
+        acc->sum = (z > QUERY_SMIN_K) ? FW_R(1.0) : ((acc->sum * e) + FW_R(1.0));
         acc->m = x;
     } else {
         const fw_real z = (x - acc->m) * inv_tau;
-        if (z <= QUERY_SMIN_K) {
-            acc->sum += exp_neg(z);
-        }
+        const fw_real e = exp_neg(fw_min(z, QUERY_SMIN_K));
+        acc->sum += (z <= QUERY_SMIN_K) ? e : FW_R(0.0);
     }
     acc->n++;
 }
