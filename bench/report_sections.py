@@ -186,8 +186,10 @@ def section_insn(doc, cg, cg_status, m, title="## 3. Instructions per tick under
         doc(f"not measured: {reason}")
         return None
     ticks = cg["ticks"]
+    eps = (f"{m.get('cg_adv_episodes', '?')} adversarial S4 episodes as in section 1b, `BENCH_ADV=1`"
+           if adversarial else f"{m.get('cg_episodes', '?')} S4 episodes as in section 1")
     doc(f"Method: `valgrind --tool=callgrind --collect-atstart=no --toggle-collect=bench_tick_measured "
-        f"--combine-dumps=yes` on `bench_tick callgrind` ({m.get('cg_episodes', '?')} S4 episodes as in section 1, "
+        f"--combine-dumps=yes` on `bench_tick callgrind` ({eps}, "
         "different posture/person draws per episode): callgrind counts only inside `bench_tick_measured` "
         "(a noinline function containing only the `fw_ctrl_tick` call) and the driver dumps the counts after "
         f"every measured tick (`CALLGRIND_DUMP_STATS_AT`). Measured: tick 0 of every episode and a seeded random "
