@@ -10,9 +10,10 @@
 //   J_t = rows of J (m = 3: S1..S4's translational task, m = 6: the full pose task),
 //   J_t = U S V^T, rank r (s_i > max(m, n) eps s_0), f_i = s_i / (s_i^2 + lambda^2),
 //   qdot = V diag(f) U^T xdot + (I - V_r V_r^T) b.
-// Firmware: kin_fk, kin_jacobian, ik_svd_thin (what ik_step uses since issue 15: no completion of V), ik_svd_rank, ik_dls_apply, ik_nullspace_projector,
-// fw_mat_apply. Eigen: Matrix4d products, JacobiSVD<Matrix<double,m,7>> (ComputeFullU |
-// ComputeFullV), the same formulas with Eigen expressions. Both in double, -O2, SSE2 only.
+// Firmware: kin_fk, kin_jacobian, ik_svd_thin (what ik_step uses since issue 15: no completion
+// of V), ik_svd_rank, ik_dls_apply, ik_nullspace_projector (N = I - V_r V_r^T), fw_mat_apply.
+// Eigen: Matrix4d products, JacobiSVD<Matrix<double,m,7>> (ComputeFullU | ComputeFullV), the
+// same formulas with Eigen expressions. Both in double, -O2, SSE2 only.
 #include <Eigen/Dense>
 
 #include <algorithm>
