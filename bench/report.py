@@ -133,7 +133,8 @@ def misses(doc, host, adv, eig, ins, ins_adv, tgt, q, hs):
             any_miss = True
             lanes = q.get("lanes_ns")
             doc(f"- **Capsule-capsule distance {lo:.2f}x FCL's vs 8x.** The query's {q['pair_ns']:.1f} ns per pair "
-                "include everything it does per pair and per call (validation, the smooth-minimum exp, the group and "
+                "include everything it does per pair and per call (validation, the smooth-minimum exp, evaluated "
+                "for every pair whatever its distance so that the work is the same for every input, the group and "
                 "capsule minima, three witness evaluations with the five-candidate routine); the distance alone "
                 f"(`safety_dist_capsule_lanes`) is {lanes:.1f} ns per pair, with the packing and validation of the 9 "
                 "human capsules in every call. FCL's capsule-capsule case is itself a closed form (no GJK), "
