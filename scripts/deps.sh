@@ -24,6 +24,7 @@ PACKAGES=(
   qemu-system-arm                       # golden vectors on an emulated Cortex-M7 (MPS2-AN500)
   valgrind                              # make bench: instruction counts per tick (callgrind)
   chromium                              # headless browser: tools/viz screenshots, the scene.html test
+  libfcl-dev                            # make bench: the capsule distance against FCL (issue 15)
 )
 
 missing=()

@@ -6,6 +6,7 @@
  * J N = U diag(s lambda^2 / (s^2 + lambda^2)) V^T (DESIGN 12.2). We use the projector onto the
  * numerical null space of the SVD instead:
  *     N = I - V_r V_r^T = sum_{i >= r} v_i v_i^T,   r = numerical rank (ik_svd_rank),
+ * formed as I - V_r V_r^T from the r singular vectors (a thin SVD suffices),
  * so J N = sum_{i >= r} s_i u_i v_i^T with every s_i (i >= r) below the rank tolerance
  * max(sigma_tol, max(m, n) eps s_0): ||J N|| is at the rounding level, N = N^T = N^2.
  *
@@ -28,22 +29,31 @@
 fw_status_t ik_nullspace_projector(const ik_svd_t *svd, uint32_t rank, fw_mat_t *N)
 {
     const uint32_t n = svd->n;
-    const fw_status_t st = fw_mat_zero(N, n, n);
-    if (st != FW_OK) {
-        return st;
+    if ((n < 1u) || (n > FW_MAT_MAX) || (rank > svd->k)) {
+        const fw_status_t st = fw_mat_zero(N, n, n);
+        return (st != FW_OK) ? st : FW_ERR_ARG;
     }
-    if (rank > svd->k) {
-        return FW_ERR_ARG;
+    N->rows = (uint8_t)n;
+    N->cols = (uint8_t)n;
+    for (uint32_t a = n; a < FW_MAT_MAX; a++) { /* the padding stays zero (fw_mat_t) */
+        for (uint32_t b = 0u; b < FW_MAT_MAX; b++) {
+            N->a[a][b] = FW_R(0.0);
+            N->a[b][a] = FW_R(0.0);
+        }
     }
-    /* N[a][b] = sum_{i = rank}^{n-1} V[a][i] V[b][i]: the products commute and are summed in the
-     * same order for (a, b) and (b, a), so N is symmetric bit for bit. */
+    /* N[a][b] = delta_ab - sum_{i < rank} V[a][i] V[b][i] (issue 15: from V_r, r <= 6 columns,
+     * instead of the n - r completion columns): the products commute and are summed in the same
+     * order for (a, b) and (b, a), so N is symmetric bit for bit; computed for a <= b and
+     * mirrored. Equal to sum_{i >= r} v_i v_i^T up to rounding (V orthonormal). */
     for (uint32_t a = 0u; a < n; a++) {
-        for (uint32_t b = 0u; b < n; b++) {
+        for (uint32_t b = a; b < n; b++) {
             fw_real acc = FW_R(0.0);
-            for (uint32_t i = rank; i < n; i++) {
+            for (uint32_t i = 0u; i < rank; i++) {
                 acc += svd->V.a[a][i] * svd->V.a[b][i];
             }
-            N->a[a][b] = acc;
+            const fw_real v = ((a == b) ? FW_R(1.0) : FW_R(0.0)) - acc;
+            N->a[a][b] = v;
+            N->a[b][a] = v;
         }
     }
     return FW_OK;
@@ -121,7 +131,12 @@ fw_status_t ik_leak_clamp(const fw_mat_t *J, const fw_mat_t *N, const fw_vec_t *
         for (uint32_t i = 0u; i < n; i++) {
             qdot_sec->v[i] = beta * proj.v[i];
         }
-        st = ik_leak(J, qdot_sec, &leak_post);
+        if (beta == FW_R(1.0)) {
+            leak_post = info->leak_proj; /* 1 x proj is proj bit for bit: the same leak, not remeasured */
+            st = FW_OK;
+        } else {
+            st = ik_leak(J, qdot_sec, &leak_post);
+        }
         ok = (st == FW_OK) && (leak_post <= thr);
         if (!ok) {
             beta *= FW_R(0.5); /* rounding left it above thr: halve and re-measure */
