@@ -77,7 +77,7 @@ void bench_hal_replay_next(uint32_t cycles);
 
 /* ------------------------------------------------- the two timing passes (bench_passes.c) */
 /* Stages of the tick as fw_ctrl_tick calls them, timed alone: kin_fk + kin_jacobian, safety_step,
- * ctrl_ssm_speed_limit + ctrl_task_twist, ik_step, and their sum. */
+ * ctrl_ssm_bound + ctrl_task_reference + ctrl_task_shape, ik_step, and their sum. */
 enum { ST_KIN, ST_SAFETY, ST_TASK, ST_IK, ST_SUM, ST_N };
 extern const char *const BENCH_STAGE_NAME[ST_N];
 

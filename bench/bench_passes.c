@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "bench.h"
-#include "ctrl_internal.h" /* ctrl_task_twist, ctrl_ssm_speed_limit: stages 5-6, timed alone */
+#include "ctrl_internal.h" /* ctrl_ssm_*, ctrl_task_reference/shape: stages 3-6, timed alone */
 #include "fw_fault.h"
 
 const char *const BENCH_STAGE_NAME[ST_N] = {"stage.kin", "stage.safety", "stage.task", "stage.ik", "stage.sum"};
@@ -31,7 +31,7 @@ typedef struct {
 
 static bool same_as_tick(const stage_result_t *r, const fw_ctrl_telemetry_t *tel)
 {
-    return memcmp(r->xdot, tel->xdot, sizeof r->xdot) == 0 && r->mode == tel->mode && r->d_min == tel->d_min_raw &&
+    return memcmp(r->xdot, tel->xdot, sizeof r->xdot) == 0 && r->mode == tel->mode && r->d_min == tel->d_raw &&
            r->lambda == tel->lambda && r->kappa == tel->kappa && r->gamma == tel->gamma &&
            r->leak_post == tel->leak_post;
 }
@@ -68,6 +68,8 @@ static void time_stages(const bench_ep_t *ep, uint32_t t[ST_N], stage_result_t *
     sin.overrun = g_snap.overrun_pending;
     sin.ack = false;
     sin.internal_fault = (fw_fault_get().count != 0u);
+    g_scratch = g_snap;
+    ctrl_ssm_prepare(&g_scratch, cfg, &f, sin.r_caution_vol); /* as stage 3-4: CAUTION where k < 1 */
     g_safety_scratch = g_snap.safety;
     t0 = bench_now_ns();
     (void)safety_step(&g_safety_scratch, &cfg->safety, &sin, &so);
@@ -80,12 +82,12 @@ static void time_stages(const bench_ep_t *ep, uint32_t t[ST_N], stage_result_t *
     fw_ctrl_telemetry_t tel;
     memset(&tel, 0, sizeof tel);
     memset(res->xdot, 0, sizeof res->xdot);
-    g_scratch = g_snap;
     const fw_real eta = g_snap.overrun_pending ? cfg->overrun_gain : FW_R(1.0);
     t0 = bench_now_ns();
-    const fw_real margin = cfg->safety.sup.r_release - cfg->safety.sup.r_stop;
-    const fw_real v_allow = ctrl_ssm_speed_limit(cfg, so.d_cond, margin); /* SSM speed bound */
-    (void)ctrl_task_twist(&g_scratch, cfg, &f.T_B_T, &so.sup, v_allow, eta, res->xdot, &tel);
+    const ctrl_ssm_out_t ssm = ctrl_ssm_bound(&g_scratch, cfg, &so, &tel); /* SSM speed bound, k */
+    fw_real raw[6];
+    (void)ctrl_task_reference(&g_scratch, cfg, &f.T_B_T, &so.sup, &ssm, raw, &tel);
+    (void)ctrl_task_shape(&g_scratch, cfg, raw, eta, res->xdot, &tel);
     t1 = bench_now_ns();
     t[ST_TASK] = (uint32_t)(t1 - t0);
 

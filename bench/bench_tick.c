@@ -211,7 +211,7 @@ static int cmd_callgrind(uint32_t episodes, uint32_t measure, uint64_t seed)
                        "sup_flags=0x%x monitors=0x%x d_min=%.4f human=%d cover=%.4f\n",
                        e, k, (int)ep.last_status, safety_mode_name((safety_mode_t)t->mode),
                        safety_mode_name((safety_mode_t)mode_before), t->traj_phase, ep.ctrl.ik.svd.sweeps,
-                       (unsigned)(t->n_sigma), t->ik_flags, t->sup_flags, t->monitors, t->d_min_raw,
+                       (unsigned)(t->n_sigma), t->ik_flags, t->sup_flags, t->monitors, t->d_raw,
                        ep.in.human != NULL, bench_adv_coverage(&ep.ctrl.safety.robot, ep.ctrl.safety.human.cap));
                 n++;
             } else {

@@ -99,7 +99,7 @@ def misses(doc, host, adv, eig, ins, ins_adv, tgt, q, hs):
                                   ("safety_step", "safety_sp_compute"), ("safety_step", "safety_human_update"),
                                   ("fw_ctrl_tick", "ik_step"), ("step_checked", "ik_svd_thin"),
                                   ("step_checked", "ik_leak_clamp"), ("fw_ctrl_tick", "kin_fk"),
-                                  ("fw_ctrl_tick", "ctrl_task_twist")):
+                                  ("fw_ctrl_tick", "ctrl_task_reference"), ("fw_ctrl_tick", "ctrl_ssm_bound")):
                 v, _ = child_cost(cg, parent, child)
                 if v > 0:
                     rows.append(f"`{child}` ({parent}) {v:.0f} ({100.0 * v / med:.0f} %)")

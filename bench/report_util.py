@@ -5,7 +5,8 @@ import os
 # The stages of the tick as fw_ctrl_tick calls them (firmware/ctrl/ctrl_tick.c).
 STAGES = [("kin", ("kin_fk", "kin_jacobian"), "kin_fk + kin_jacobian (stage 2)"),
           ("safety", ("safety_step",), "safety_step (stages 3-4)"),
-          ("task", ("ctrl_task_twist",), "ctrl_task_twist: LSPB sample, task twist (stages 5-6)"),
+          ("task", ("ctrl_ssm_prepare", "ctrl_ssm_bound", "ctrl_task_reference", "ctrl_task_shape"),
+           "SSM bound, reference sample (LSPB phase), task twist (stages 5-6)"),
           ("ik", ("ik_step",), "ik_step (stages 7-10)")]
 # Functions whose direct callees the report breaks down.
 PARENTS = ("fw_ctrl_tick", "safety_step", "safety_dist_query", "safety_dist_capsule_capsule",

@@ -169,11 +169,7 @@ typedef struct {
     fw_real speed_scale;           /* supervisor speed scale [0, 1] */
     fw_real posture_gain;          /* supervisor posture gain [-] */
     uint32_t sup_flags;            /* SAFETY_FLAG_* */
-    union {
-        fw_real d_raw;             /* raw minimum human-robot distance [m] (SAFETY_D_FAR: none) */
-        fw_real d_min_raw;         /* transitional alias of d_raw for bench/ (issue 20): remove
-                                      once bench_passes.c and bench_tick.c read d_raw */
-    };
+    fw_real d_raw;                 /* raw minimum human-robot distance [m] (SAFETY_D_FAR: none) */
     fw_real d_min;                 /* conditioned minimum distance, the supervisor's input [m] */
     fw_real r_stop_eff;            /* effective stop radius max(r_stop, S_p) [m] */
     fw_real r_release_eff;         /* release radius the supervisor used [m] */

@@ -26,11 +26,6 @@ fw_status_t ctrl_task_reference(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw
 /* Stage 6, the task twist: xdot = rate_limit(caps(eta raw)) [m/s, rad/s, B], also into tel. */
 fw_status_t ctrl_task_shape(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_real raw[6], fw_real eta,
                             fw_real xdot[6], fw_ctrl_telemetry_t *tel);
-/* Stages 5 and 6 in one call with the bound v_allow [m/s] alone and k = 1, the stop-and-go
- * tick of before issue 19 (the tick calls them one by one; bench/ times them together). */
-fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
-                            fw_ctrl_telemetry_t *tel);
 /* Largest speed [m/s] whose protective separation distance fits the separation d [m] less
  * margin [m], S_p(v) <= d - margin (ctrl_ssm.c); FW_REAL_MAX without S_p or without a person. */
 fw_real ctrl_ssm_speed_limit(const fw_ctrl_cfg_t *cfg, fw_real d, fw_real margin);

@@ -183,17 +183,3 @@ fw_status_t ctrl_task_shape(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_rea
     }
     return (st_cap != FW_OK) ? st_cap : st_rate;
 }
-
-fw_status_t ctrl_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_tf_t *T_B_tcp,
-                            const safety_sup_out_t *gate, fw_real v_allow, fw_real eta, fw_real xdot[6],
-                            fw_ctrl_telemetry_t *tel)
-{
-    ctrl_ssm_out_t ssm; /* the stop-and-go bound of before issue 19: v_allow alone, k = 1 */
-    ssm.v_allow = v_allow;
-    ssm.k = FW_R(1.0);
-    ssm.bind = FW_CTRL_SSM_BIND_NONE;
-    fw_real raw[6];
-    const fw_status_t st = ctrl_task_reference(c, cfg, T_B_tcp, gate, &ssm, raw, tel);
-    const fw_status_t st_shape = ctrl_task_shape(c, cfg, raw, eta, xdot, tel);
-    return (st != FW_OK) ? st : st_shape;
-}
