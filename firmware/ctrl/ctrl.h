@@ -77,7 +77,8 @@ typedef enum {
     X(TRACK_ERR, 9, "|q_ref - q| above track_err_max (following error)")                     \
     X(TARGET, 10, "target invalid or unreachable")                                           \
     X(SAFETY_ERR, 11, "safety_step refused to run (no usable safety state): FAULT/CONFIG")   \
-    X(TASK_ERR, 12, "the reference sample or the task twist failed: zero twist this tick")
+    X(TASK_ERR, 12, "the reference sample or the task twist failed: zero twist this tick")  \
+    X(TASK_STOPPED, 13, "an operator STOP holds the task: standstill until a new goal")
 
 #define FW_CTRL_MON_ENUM_(name, bit, what) FW_CTRL_MON_##name = (1u << (bit)),
 enum { FW_CTRL_MON_LIST(FW_CTRL_MON_ENUM_) };
@@ -152,7 +153,10 @@ typedef struct {
     const safety_skeleton_t *human;       /* skeleton frame received this tick, or NULL */
     bool target_valid;                    /* task command stream alive (false: lost target) */
     bool ack;                             /* operator acknowledge (FAULT reset), level */
-    bool new_goal;                        /* a new goal arrived this tick */
+    bool stop_task;                       /* operator STOP this tick: a controlled stop (category 2:
+                                             the time law pauses along its path, the secondaries
+                                             stop) and standstill until a new goal */
+    bool new_goal;                        /* a new goal arrived this tick (ends a STOP) */
     fw_vec3_t new_goal_p_W;               /* its position [m, W] */
     bool drop_stale;                      /* the port dropped queued inputs (after an overrun) */
 } fw_ctrl_in_t;
@@ -242,6 +246,7 @@ typedef struct {
     uint32_t robot_missing;       /* consecutive ticks without robot state */
     uint32_t done_count;          /* LSPB completion: ticks inside accept_radius after DONE */
     bool completed;
+    bool task_stopped;            /* an operator STOP holds the task until a new goal */
     bool in_resume_cycle;         /* a HOLD was entered and has not yet returned to TRACK */
     fw_ctrl_ssm_state_t ssm;      /* speed and separation monitoring between ticks */
     fw_real q_meas_last[FW_CTRL_NJ]; /* last measured q (used while the robot stream is stale) */

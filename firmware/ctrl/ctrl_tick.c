@@ -115,12 +115,19 @@ static bool take_new_goal(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_
         return false;
     }
     c->T_B_goal = ctrl_goal_pose_B(cfg, in->new_goal_p_W, &T->R);
+    bool ok;
     if (cfg->task == FW_CTRL_TASK_LSPB) {
         /* §3.4.2: a new goal while held restarts from the current reference pose; while
          * moving it is refused by traj (pause first), and the old move goes on. */
-        return traj_lspb_set_goal(&c->lspb, &c->T_B_goal) == FW_OK;
+        ok = traj_lspb_set_goal(&c->lspb, &c->T_B_goal) == FW_OK;
+    } else {
+        ok = ctrl_task_start(c, cfg, T) == FW_OK;
     }
-    return ctrl_task_start(c, cfg, T) == FW_OK;
+    if (ok) {
+        c->task_stopped = false; /* an accepted new goal ends an operator STOP */
+        c->completed = false;
+    }
+    return ok;
 }
 
 static void fill_ik_telemetry(const ik_out_t *io, fw_ctrl_telemetry_t *tel)
@@ -184,6 +191,9 @@ static void stage_kinematics(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ct
     if (k->st == FW_OK) {
         k->st = kin_jacobian(&k->f, KIN_FRAME_BASE, &k->J);
     }
+    if (in->stop_task) {
+        c->task_stopped = true; /* operator STOP: latched until a new goal is accepted */
+    }
     k->target_ok = in->target_valid && (k->st == FW_OK) && take_new_goal(c, cfg, in, &k->f.T_B_T);
     k->mon |= k->target_ok ? 0u : FW_CTRL_MON_TARGET;
 }
@@ -225,7 +235,10 @@ static void stage_reference(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, f
 {
     if (k->st == FW_OK) {
         const ctrl_ssm_out_t ssm = ctrl_ssm_bound(c, cfg, &k->so, tel);
-        const fw_status_t st = ctrl_task_reference(c, cfg, &k->f.T_B_T, &k->so.sup, &ssm, k->raw, tel);
+        /* an operator STOP gates the task like a hold: the time law pauses along its path */
+        safety_sup_out_t gate = k->so.sup;
+        gate.task_enabled = gate.task_enabled && !c->task_stopped;
+        const fw_status_t st = ctrl_task_reference(c, cfg, &k->f.T_B_T, &gate, &ssm, k->raw, tel);
         k->mon |= (st != FW_OK) ? FW_CTRL_MON_TASK_ERR : 0u;
     }
 }
@@ -253,13 +266,14 @@ static void stage_ik(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, fw_ctrl_
         ik_in_t iin;
         for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
             iin.q[i] = c->q_ref[i];
-            iin.qdot_rep[i] = cfg->repulsion_enabled ? k->so.rep.dq_bias[i] : FW_R(0.0);
+            /* a STOP is a standstill: no null-space motion either */
+            iin.qdot_rep[i] = (cfg->repulsion_enabled && !c->task_stopped) ? k->so.rep.dq_bias[i] : FW_R(0.0);
         }
         iin.J = k->J;
         for (uint32_t i = 0u; i < 6u; i++) {
             iin.xdot[i] = k->xdot[i];
         }
-        iin.posture_gain = k->so.sup.posture_gain;
+        iin.posture_gain = c->task_stopped ? FW_R(0.0) : k->so.sup.posture_gain;
         iin.leak_frac_active = (k->so.sup.mode == SAFETY_MODE_RECOVERY);
         k->st_ik = ik_step(&c->ik, &cfg->ik, &iin, &k->iout);
         fill_ik_telemetry(&k->iout, tel);
@@ -294,6 +308,7 @@ static void stage_monitors(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k)
     c->sat_run = saturated ? ((c->sat_run < UINT32_MAX) ? c->sat_run + 1u : c->sat_run) : 0u;
     k->mon |= (c->sat_run >= cfg->n_sat_persist) ? FW_CTRL_MON_SAT_PERSIST : 0u;
     k->mon |= (k->motion_ok && (k->iout.leak_post > cfg->ik.leak_thr)) ? FW_CTRL_MON_LEAK_EVT : 0u;
+    k->mon |= c->task_stopped ? FW_CTRL_MON_TASK_STOPPED : 0u;
     fw_real track_err = FW_R(0.0);
     for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
         track_err = fw_max(track_err, fw_fabs(c->q_ref[i] - k->q_meas[i]));

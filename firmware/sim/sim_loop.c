@@ -1,9 +1,12 @@
 /* sim_loop.c - the controller's input for one closed-loop tick on the plant (see sim.h). */
+#include <string.h>
+
 #include "sim.h"
 
 void sim_loop_input(const sim_plant_t *plant, const sim_human_cfg_t *person, uint32_t *person_seq, uint32_t tick,
                     fw_real dt, safety_skeleton_t *frame, fw_ctrl_in_t *in)
 {
+    memset(in, 0, sizeof *in); /* every field a later one adds starts false / zero */
     in->now_us = (int64_t)tick * (int64_t)(dt * FW_R(1e6) + FW_R(0.5));
     in->robot_fresh = true;
     for (uint32_t i = 0u; i < PANDA_NUM_JOINTS; i++) {
@@ -14,6 +17,7 @@ void sim_loop_input(const sim_plant_t *plant, const sim_human_cfg_t *person, uin
     in->human = due ? frame : (const safety_skeleton_t *)0;
     in->target_valid = true;
     in->ack = false;
+    in->stop_task = false;
     in->new_goal = false;
     in->new_goal_p_W = fw_v3_zero();
     in->drop_stale = false;

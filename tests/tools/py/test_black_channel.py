@@ -228,3 +228,24 @@ def test_a_run_without_authentication_says_so_in_the_summary_the_report_and_the_
     assert "SAFETY INPUTS NOT AUTHENTICATED" in open(tmp_path / "rep" / "report.md").read()
     man = json.load(open(tmp_path / "rep" / "manifest.json"))
     assert man["run_manifest"]["auth"] == "none (--insecure-no-auth)"
+
+
+def test_an_operator_stop_over_the_bus_brings_the_arm_to_rest_until_a_new_goal(tmp_path, key):
+    from hrc import lcmt_fw_telemetry, lcmt_task_command
+    path, kb = key
+    rig = Rig(tmp_path, key=path)
+    seq = clean_run(rig, kb, 1500)  # the S4 move is under way (the person is far)
+    speed = lambda: max(abs(v) for v in rig.cmd[-1].joint_velocity)
+    assert speed() > 0.01
+    rig.publish("TASK_COMMAND", task(1, rig.k * 1000, lcmt_task_command.COMMAND_STOP, key=kb))
+    seq = clean_run(rig, kb, 1000, seq0=seq)
+    stopped = lcmt_fw_telemetry.MON_TASK_STOPPED
+    assert all(t.monitor_flags & stopped for t in rig.tel[-900:])
+    assert speed() < 1e-4 and not rig.tel[-1].completed
+    # a new goal ends the stop: the arm moves again
+    rig.publish("TASK_COMMAND", task(2, rig.k * 1000, lcmt_task_command.COMMAND_START, key=kb, goal=(0.45, -0.25, 1.15)))
+    clean_run(rig, kb, 500, seq0=seq)
+    assert not rig.tel[-1].monitor_flags & stopped
+    assert max(max(abs(v) for v in c.joint_velocity) for c in rig.cmd[-400:]) > 0.01
+    c = rig.counters("task")
+    assert c["accepted"] == 2 and c["unsupported"] == 0, c

@@ -191,15 +191,20 @@ fwh_reason_t fwh_on_task(fwh_t *h, const uint8_t *data, size_t len)
     }
     r = guard_origin(m.cell_id, h->cfg.cell_id, m.source_id, h->cfg.task_source);
     if ((r == FWH_REASON_ACCEPTED) && (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_START) &&
-        (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_NONE)) {
-        r = FWH_REASON_UNSUPPORTED; /* STOP is not supported by this port yet: refused, counted */
+        (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_NONE) && (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_STOP)) {
+        r = FWH_REASON_UNSUPPORTED; /* a command value this port does not know */
     }
     if (r == FWH_REASON_ACCEPTED) {
         r = guard_seq(&h->task_seq, h->cfg.seq_window, m.seq);
     }
     if ((r == FWH_REASON_ACCEPTED) && (m.command == HRC_LCMT_TASK_COMMAND_COMMAND_START)) {
+        /* the goal replaces a pending STOP of the same tick: the later command wins */
         h->goal_W = fw_v3((fw_real)m.p_W_goal[0], (fw_real)m.p_W_goal[1], (fw_real)m.p_W_goal[2]);
         h->have_goal = true;
+        h->have_stop = false;
+    } else if ((r == FWH_REASON_ACCEPTED) && (m.command == HRC_LCMT_TASK_COMMAND_COMMAND_STOP)) {
+        h->have_stop = true; /* a controlled stop: the task holds until a new START */
+        h->have_goal = false;
     }
     const int64_t id = m.seq;
     hrc_lcmt_task_command_decode_cleanup(&m);
@@ -359,11 +364,13 @@ static void tick(fwh_t *h, int64_t now_us, bool fresh, const fw_real q[7], const
     memcpy(in.dq, dq, sizeof in.dq);
     in.human = h->have_frame ? &h->frame : NULL;
     in.target_valid = true;
+    in.stop_task = h->have_stop;
     in.new_goal = h->have_goal;
     in.new_goal_p_W = h->goal_W;
     const fw_status_t st = fw_ctrl_tick(&h->ctrl, &h->sc.ctrl, &in, &o->out);
     h->have_frame = false;
     h->have_goal = false;
+    h->have_stop = false;
     h->now_us = now_us;
     encode(h, now_us, q, dq, st, o);
 }

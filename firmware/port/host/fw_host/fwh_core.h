@@ -48,7 +48,7 @@
     X(REPEATED, 4, "repeated")       /* seq equal to the last accepted */                      \
     X(REORDERED, 5, "reordered")     /* seq below the last accepted */                         \
     X(LATE, 6, "late")               /* captured longer than LAT_THR before arrival */         \
-    X(UNSUPPORTED, 7, "unsupported") /* a command value this port does not implement */       \
+    X(UNSUPPORTED, 7, "unsupported") /* a command or time law this port does not implement */ \
     X(JOINT_COUNT, 8, "joint_count") /* PANDA_STATUS with num_joints != 7 */                  \
     X(UTIME, 9, "utime")             /* PANDA_STATUS utime not increasing */                   \
     X(AUTH, 10, "auth")              /* HMAC tag wrong or missing (forged or unsigned) */      \
@@ -115,6 +115,7 @@ typedef struct {
     bool have_frame;               /* a skeleton frame waits for the next tick */
     safety_skeleton_t frame;       /* it */
     bool have_goal;                /* a task START waits for the next tick */
+    bool have_stop;                /* a task STOP waits for the next tick */
     fw_vec3_t goal_W;
     int64_t last_utime;            /* utime of the last accepted status [us] (-1: none) */
     bool status_latched;           /* the first status fixed the robot clock offset and mode */
