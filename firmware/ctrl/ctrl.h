@@ -156,7 +156,8 @@ typedef struct {
     bool stop_task;                       /* operator STOP this tick: a controlled stop (category 2:
                                              the time law pauses along its path, the secondaries
                                              stop) and standstill until a new goal */
-    bool new_goal;                        /* a new goal arrived this tick (ends a STOP) */
+    bool new_goal;                        /* a new goal arrived this tick (ends a STOP; an LSPB
+                                             in motion pauses and then starts it from rest) */
     fw_vec3_t new_goal_p_W;               /* its position [m, W] */
     bool drop_stale;                      /* the port dropped queued inputs (after an overrun) */
 } fw_ctrl_in_t;
@@ -247,6 +248,7 @@ typedef struct {
     uint32_t done_count;          /* LSPB completion: ticks inside accept_radius after DONE */
     bool completed;
     bool task_stopped;            /* an operator STOP holds the task until a new goal */
+    bool goal_pending;            /* a new goal waits for the LSPB to come to rest (T_B_goal) */
     bool in_resume_cycle;         /* a HOLD was entered and has not yet returned to TRACK */
     fw_ctrl_ssm_state_t ssm;      /* speed and separation monitoring between ticks */
     fw_real q_meas_last[FW_CTRL_NJ]; /* last measured q (used while the robot stream is stale) */

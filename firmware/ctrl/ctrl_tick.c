@@ -105,26 +105,39 @@ static fw_status_t start(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_real q
     return st;
 }
 
-/* A new goal from the task stream: refused (target invalid) outside the workspace. */
+/* The LSPB takes a new goal only at rest (§3.4.2: the new move starts from the current
+ * reference pose); a goal that arrives while it moves waits, and the move pauses for it. */
+static bool lspb_at_rest(const fw_ctrl_t *c)
+{
+    return (c->lspb.mode == TRAJ_MODE_HOLD) || (c->lspb.mode == TRAJ_MODE_DONE);
+}
+
+/* A new goal from the task stream, or the one waiting for the LSPB to come to rest: refused
+ * (target invalid) outside the workspace. An accepted goal ends an operator STOP. */
 static bool take_new_goal(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_in_t *in, const fw_tf_t *T)
 {
-    if (!in->new_goal) {
+    if (in->new_goal) {
+        if (ctrl_goal_check(cfg, in->new_goal_p_W) != FW_OK) {
+            return false;
+        }
+        c->T_B_goal = ctrl_goal_pose_B(cfg, in->new_goal_p_W, &T->R);
+        c->goal_pending = true;
+    }
+    if (!c->goal_pending) {
         return true;
     }
-    if (ctrl_goal_check(cfg, in->new_goal_p_W) != FW_OK) {
-        return false;
-    }
-    c->T_B_goal = ctrl_goal_pose_B(cfg, in->new_goal_p_W, &T->R);
-    bool ok;
+    bool ok = true;
     if (cfg->task == FW_CTRL_TASK_LSPB) {
-        /* §3.4.2: a new goal while held restarts from the current reference pose; while
-         * moving it is refused by traj (pause first), and the old move goes on. */
+        if (!lspb_at_rest(c)) {
+            return true; /* the move pauses (stage 5) and the goal waits for its rest */
+        }
         ok = traj_lspb_set_goal(&c->lspb, &c->T_B_goal) == FW_OK;
     } else {
         ok = ctrl_task_start(c, cfg, T) == FW_OK;
     }
+    c->goal_pending = false;
     if (ok) {
-        c->task_stopped = false; /* an accepted new goal ends an operator STOP */
+        c->task_stopped = false;
         c->completed = false;
     }
     return ok;
@@ -235,9 +248,10 @@ static void stage_reference(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, f
 {
     if (k->st == FW_OK) {
         const ctrl_ssm_out_t ssm = ctrl_ssm_bound(c, cfg, &k->so, tel);
-        /* an operator STOP gates the task like a hold: the time law pauses along its path */
+        /* an operator STOP gates the task like a hold: the time law pauses along its path; so
+         * does a new goal that waits for the LSPB's rest */
         safety_sup_out_t gate = k->so.sup;
-        gate.task_enabled = gate.task_enabled && !c->task_stopped;
+        gate.task_enabled = gate.task_enabled && !c->task_stopped && !c->goal_pending;
         const fw_status_t st = ctrl_task_reference(c, cfg, &k->f.T_B_T, &gate, &ssm, k->raw, tel);
         k->mon |= (st != FW_OK) ? FW_CTRL_MON_TASK_ERR : 0u;
     }

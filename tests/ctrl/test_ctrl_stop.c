@@ -96,11 +96,35 @@ static void test_that_a_stop_of_the_vector_field_comes_to_rest_and_holds_until_a
     stop_then_new_goal(1u, FW_R(0.001));
 }
 
+static void test_that_a_new_goal_during_an_lspb_move_pauses_it_and_then_reaches_the_new_goal(void **state)
+{
+    (void)state;
+    static loop_t L;
+    loop_setup(&L, 3u, FW_R(0.001));
+    loop_init(&L);
+    for (uint32_t k = 0; k < 1000u; k++) {
+        (void)loop_tick(&L);
+    }
+    assert_true(max_abs(L.out.dq_cmd) > FW_R(0.01)); /* moving */
+    const fw_vec3_t goal = fw_v3(FW_R(0.45), FW_R(-0.20), FW_R(1.15));
+    (void)tick_with(&L, false, true, goal);
+    bool done = false;
+    for (uint32_t k = 0; k < 12000u && !done; k++) {
+        const fw_ctrl_telemetry_t *t = loop_tick(&L);
+        assert_int_not_equal(t->mode, SAFETY_MODE_FAULT); /* the goal is not a lost target */
+        done = t->completed;
+    }
+    assert_true(done);
+    const fw_vec3_t p = L.out.tel.p_W_tcp;
+    assert_true(fw_v3_norm(fw_v3_sub(p, goal)) <= L.cfg.accept_radius);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_that_a_stop_of_the_lspb_comes_to_rest_within_the_limits_and_holds_until_a_new_goal),
         cmocka_unit_test(test_that_a_stop_of_the_vector_field_comes_to_rest_and_holds_until_a_new_goal),
+        cmocka_unit_test(test_that_a_new_goal_during_an_lspb_move_pauses_it_and_then_reaches_the_new_goal),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
