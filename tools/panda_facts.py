@@ -67,7 +67,7 @@ MONITOR_BITS = {
     "MON_TICK": 1, "MON_OVERRUN": 2, "MON_STREAM": 4, "MON_ROBOT": 8,
     "MON_IK_FAIL": 16, "MON_SAT_PERSIST": 32, "MON_LEAK_EVT": 64, "MON_RESUME_OK": 128,
     "MON_QDDOT": 256, "MON_TRACK_ERR": 512, "MON_TARGET": 1024, "MON_SAFETY_ERR": 2048,
-    "MON_TASK_ERR": 4096,
+    "MON_TASK_ERR": 4096, "MON_TASK_STOPPED": 8192,
 }
 
 # Firmware defaults per scenario id (fw_ctrl_cfg_default, 1 ms) of scenario-file keys
