@@ -99,6 +99,13 @@ def _fifo_permitted():
 
 @pytest.mark.skipif(not _fifo_permitted(), reason="SCHED_FIFO is not permitted here (needs root or CAP_SYS_NICE)")
 def test_free_run_under_load_with_the_real_time_option_has_no_overrun(tmp_path):
+    # The load is ours (two CPU hogs). Work of others on the machine (compilers forking, other
+    # test suites) runs kernel sections that a non-PREEMPT_RT kernel does not interrupt even for
+    # a SCHED_FIFO thread: measured here, 1.5-4.5 ms stalls at a load average of 7-10. Then the
+    # real-time claim cannot be tested, and the test says so instead of passing or failing.
+    load1 = os.getloadavg()[0]
+    if load1 > 2.5:
+        pytest.skip(f"the machine is busy with other work (load average {load1:.1f} on {os.cpu_count()} cores)")
     env = dict(os.environ, RUN_VIZ="0", RUN_DURATION="5", MODE="free-run", VENV_PY=os.environ.get("VENV_PY", sys.executable))
     with cpu_load():
         r = subprocess.run(["scripts/run_scenario.sh", "s4", os.environ.get("FW_BUILD", "build")], cwd=ROOT, env=env,

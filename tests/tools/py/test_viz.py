@@ -112,9 +112,10 @@ def test_the_urdf_link_frames_are_the_firmware_link_frames_so_the_drawn_links_si
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    """A 1.6 s S4 run (the first stop is at about 0.95 s) and its scene.html (no screenshot)."""
+    """A 3.2 s S4 run (with continuous SSM the first stop is at about 2.5 s) and its scene.html (no
+    screenshot)."""
     d = str(tmp_path_factory.mktemp("viz"))
-    sim_rc, fw_rc, err = record.record(d, 7300 + os.getpid() % 150 * 3, root=ROOT, duration=1.6, bus=True)
+    sim_rc, fw_rc, err = record.record(d, 7300 + os.getpid() % 150 * 3, root=ROOT, duration=3.2, bus=True)
     assert sim_rc == 0 and fw_rc == 0, err
     out = os.path.join(d, "report", "scene.html")
     r = viz(d, "--no-shot")
@@ -215,7 +216,7 @@ def test_headless_chromium_renders_the_scene_and_the_first_hold_shows_the_hold_c
     assert not errors, errors
     assert not res["blocked"], res["blocked"]  # the page asked for nothing outside its own server
     assert "SwiftShader" in res["info"]["renderer"] or res["info"]["renderer"]
-    assert abs(res["info"]["duration"] - 1.6) < 0.05  # the clip spans the run (controller time)
+    assert abs(res["info"]["duration"] - 3.2) < 0.05  # the clip spans the run (controller time)
     imgs = [np.asarray(Image.open(io.BytesIO(p)).convert("RGB")) for p in res["png"]]
     bg = np.array([round(255 * c) for c in scene.BACKGROUND_RGB])
     for im in imgs:
