@@ -73,13 +73,18 @@ MONITOR_BITS = {
 # Firmware defaults per scenario id (fw_ctrl_cfg_default, 1 ms) of scenario-file keys
 SCENARIO_DEFAULTS = {
     1: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
     2: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
     3: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
     4: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
     5: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
 }

@@ -7,7 +7,7 @@ from panda_facts import MODE_CAUTION, MODE_HOLD, MODE_RECOVERY, MODE_TRACK, MODE
 
 # Telemetry fields kept (scalars); vectors are handled by VECTORS.
 SCALARS = ("utime", "tick", "t", "period", "scenario", "mode", "task_enabled", "speed_scale", "posture_gain",
-           "human_ok", "completed", "d_raw", "d_min", "s_p", "r_stop_eff", "v_r", "s", "sdot", "e_pos", "sigma_min", "kappa",
+           "human_ok", "completed", "d_raw", "d_min", "s_p", "r_stop_eff", "v_r", "ssm_k", "v_allow", "ssm_bind", "s", "sdot", "e_pos", "sigma_min", "kappa",
            "manipulability", "joint_margin", "damping_lambda", "gamma", "leak_pre", "leak_post", "rank",
            "saturation_flags", "monitor_flags", "compute_cycles", "budget_cycles", "overrun_count", "status")
 VECTORS = ("p_W_tcp", "p_W_ref", "q", "dq", "dq_cmd", "q_cmd", "twist_B_cmd")

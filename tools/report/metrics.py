@@ -8,6 +8,9 @@ TRACK or CAUTION; time to complete = the first t from which the TCP stays inside
 (S5) has no goal: completed = n/a.
 Stops: entries into HOLD (mode HOLD on a tick whose previous tick was not HOLD; a run that starts in
 HOLD does not count that as a stop); releases: HOLD -> RECOVERY transitions. d_min_true: min of SIM_TRUTH min_distance while the person is present.
+Approaches (as fwsim counts them, firmware/sim/sim_metrics.c): the conditioned distance d_min falls
+below r_caution, and the approach ends when it is back above r_caution + h_caution; stops per
+approach are the stops inside each. Time at reduced speed: ticks with the SSM time scale k < 1.
 """
 
 import math
@@ -49,6 +52,8 @@ def config(sc, run):
         "joint_cap": scenario_value(sc, "joint_cap_radps", d["joint_cap_radps"]),
         "step_cap": math.radians(scenario_value(sc, "step_cap_deg", d["step_cap_deg"])),
         "v_cap": scenario_value(sc, v_key, d[v_key]),
+        "r_caution": scenario_value(sc, "r_caution_m", d["r_caution_m"]),
+        "h_caution": scenario_value(sc, "h_caution_m", d["h_caution_m"]),
         "goal": scenario_value(sc, "goal_W_m", None, 3),
     }
 
@@ -82,6 +87,22 @@ def completion(run, cfg):
     return bool(last_ok), float(t[k])
 
 
+def approaches(run, cfg, stops):
+    """[(i_start, i_end)] tick ranges of the approaches, and the stops in each."""
+    d = np.nan_to_num(run.tel["d_min"], nan=np.inf)
+    out, start = [], None
+    for i, x in enumerate(d):
+        if start is None and x < cfg["r_caution"]:
+            start = i
+        elif start is not None and x > cfg["r_caution"] + cfg["h_caution"]:
+            out.append((start, i))
+            start = None
+    if start is not None:
+        out.append((start, len(d)))
+    per = [int(((stops >= a) & (stops < b)).sum()) for a, b in out]
+    return out, per
+
+
 def summarize(run, cfg):
     tel, t = run.tel, run.tel["t"]
     n = len(t)
@@ -105,7 +126,12 @@ def summarize(run, cfg):
     leak_active = tel["leak_pre"] > 0
     ratio = (_nanstat(np.median, tel["leak_pre"][leak_active]) / _nanstat(np.median, tel["leak_post"][leak_active])
              if leak_active.any() else math.nan)
+    spans, per_approach = approaches(run, cfg, stops)
+    k = tel["ssm_k"]
+    reduced = np.isfinite(k) & (k < 1.0 - 1e-12)
     return {
+        "approaches": len(spans), "stops_per_approach": per_approach,
+        "time_reduced_speed_s": float(reduced.sum() * dt), "ssm_k_min": _nanstat(np.min, k),
         "ticks": n, "period_s": dt, "t_end_s": float(t[-1]) if n else math.nan,
         "completed": completed, "t_complete_s": t_done,
         "stops": int(stops.size), "stop_times_s": [float(t[k]) for k in stops],

@@ -35,6 +35,8 @@ def tables(s):
         ("Releases (HOLD -> RECOVERY)", _f(s["releases"])),
         ("Release times [s]", _f(s["release_times_s"])),
         ("Time in HOLD [s]", _f(s["time_in_hold_s"])),
+        ("Approaches (inside r_caution) / stops per approach", f"{s['approaches']} / {_f(s['stops_per_approach'])}"),
+        ("Time at reduced speed (SSM k < 1) [s] / smallest k", f"{_f(s['time_reduced_speed_s'])} / {_f(s['ssm_k_min'])}"),
         ("kappa median / max [-]", f"{_f(s['kappa_median'])} / {_f(s['kappa_max'])}"),
         ("sigma_min min [-]", _f(s["sigma_min_min"])),
         ("Peak joint-rate norm [rad/s]", _f(s["dq_cmd_peak_radps"])),

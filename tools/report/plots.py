@@ -100,6 +100,24 @@ def make_all(out_dir, run, cfg, d_true, v_tcp):
         _save(fig, f"{out_dir}/lspb.png")
         made.append(("lspb.png", "LSPB s and sdot"))
 
+    k, v_allow, d = tel["ssm_k"], tel["v_allow"], tel["d_min"]
+    person = np.isfinite(d) & np.isfinite(k)
+    if person.any():
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+        a1.scatter(d[person], k[person], s=2, c=t[person], cmap="viridis")
+        a1.axvline(cfg["r_stop"], color="r", ls="--", lw=0.8, label=f"r_stop {cfg['r_stop']:g} m")
+        a1.axvline(cfg["r_caution"], color="orange", ls="--", lw=0.8, label=f"r_caution {cfg['r_caution']:g} m")
+        a1.set(xlabel="conditioned separation d_min [m]", ylabel="SSM time scale k [-]",
+               title="k against the separation (colour: time)")
+        a1.legend(fontsize=7)
+        va = np.where(v_allow < 999.0, v_allow, np.nan)
+        a2.scatter(d[person], va[person], s=2, c=t[person], cmap="viridis")
+        a2.axvline(cfg["r_stop"], color="r", ls="--", lw=0.8)
+        a2.set(xlabel="conditioned separation d_min [m]", ylabel="v_allow [m/s]",
+               title="Allowed speed toward the person (S_p fits d_min)")
+        _save(fig, f"{out_dir}/ssm.png")
+        made.append(("ssm.png", "Continuous SSM: time scale k and allowed speed v_allow against the separation"))
+
     fig, ax = plt.subplots(figsize=(9, 3.5))
     ax.plot(t, np.linalg.norm(tel["p_W_tcp"] - tel["p_W_tcp"][0], axis=1) * 1e3)
     ax.set(xlabel="t [s]", ylabel="|p_tcp - p_tcp(0)| [mm]", title="TCP drift from the start (S5 lock quality)")

@@ -111,11 +111,13 @@ static void print_defaults(void)
             continue;
         }
         printf("    %u: {\"r_stop_m\": %s, \"r_release_m\": %s, \"accept_radius_m\": %s, \"vf_r_accept_m\": %s,\n"
-               "        \"lspb_v_max_mps\": %s, \"vf_v_max_mps\": %s, \"joint_cap_radps\": %s, \"step_cap_deg\": %s},\n",
+               "        \"lspb_v_max_mps\": %s, \"vf_v_max_mps\": %s, \"joint_cap_radps\": %s, \"step_cap_deg\": %s,\n",
                id, pynum((double)c.safety.sup.r_stop), pynum((double)c.safety.sup.r_release),
                pynum((double)c.accept_radius), pynum((double)c.vfield.r_accept), pynum((double)c.lspb.v_max),
                pynum((double)c.vfield.v_max), pynum((double)c.ik.dq_cap[0]),
                pynum((double)c.ik.step_max * 180.0 / PI));
+        printf("        \"r_caution_m\": %s, \"h_caution_m\": %s},\n", pynum((double)c.safety.sup.r_caution),
+               pynum((double)c.safety.sup.h_caution));
     }
     printf("}\n");
 }
