@@ -143,7 +143,8 @@ def test_report_page_tables_manifest_and_checksums(real):
 
 def synthetic_log(path, n=1000):
     """A known timeline: 1 ms ticks, HOLD on ticks 200-299 and 600-649 (then RECOVERY 20 ticks),
-    LSPB s = min(1, k/800), ends in TRACK; SIM_TRUTH clearance 0.5 m with a 0.123 m dip at 450."""
+    LSPB s = min(1, k/800), ends in TRACK; SIM_TRUTH clearance 0.5 m with a 0.123 m dip at 450; one
+    approach (d_min 0.3 m on ticks 150-349) holding the first stop; SSM k = 0.5 on ticks 100-399."""
     from hrc import lcmt_fw_telemetry, lcmt_sim_truth
     log = lcm.EventLog(path, "w", overwrite=True)
     for k in range(n):
@@ -151,7 +152,8 @@ def synthetic_log(path, n=1000):
         m.utime, m.tick, m.t, m.period, m.scenario = 1000 * k, k, 0.001 * k, 0.001, 4
         m.mode = 3 if (200 <= k < 300 or 600 <= k < 650) else (4 if (300 <= k < 320 or 650 <= k < 670) else 1)
         m.s, m.sdot = min(1.0, k / 800.0), 0.0
-        m.d_min = m.d_raw = 0.4
+        m.d_min = m.d_raw = 0.3 if 150 <= k < 350 else 0.5  # one approach inside r_caution (0.4 m)
+        m.ssm_k = 0.5 if 100 <= k < 400 else 1.0
         m.kappa, m.sigma_min, m.gamma = 2.0, 0.3, 1.0
         m.p_W_tcp = [0.4 + 1e-4 * min(k, 800), -0.3, 1.2]
         log.write_event(1000 * k, "FW_TELEMETRY", m.encode())
@@ -172,6 +174,8 @@ def test_completion_time_and_stops_follow_the_documented_rules_on_a_synthetic_lo
     s = json.load(open(tmp_path / "out" / "summary.json"))
     assert s["stop_times_s"] == [0.2, 0.6] and s["release_times_s"] == [0.3, 0.65]
     assert s["time_in_hold_s"] == pytest.approx(0.150)
+    assert s["approaches"] == 1 and s["stops_per_approach"] == [1]
+    assert s["time_reduced_speed_s"] == pytest.approx(0.300) and s["ssm_k_min"] == 0.5
 
 
 def test_a_bad_log_is_one_error_line_with_exit_2(tmp_path):
