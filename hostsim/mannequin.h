@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "cell.h"
-#include "gjk.h"
+#include "truth_distance.h"
 #include "trace.h"
 
 namespace hostsim {

@@ -67,8 +67,6 @@ dGeomID make_geom(dSpaceID space, const CollisionShape &s)
         return dCreateSphere(space, s.radius);
     case CollisionShape::kCylinder:
         return dCreateCylinder(space, s.radius, s.length);
-    case CollisionShape::kBox:
-        return dCreateBox(space, s.size.x(), s.size.y(), s.size.z());
     }
     return nullptr;
 }
@@ -265,9 +263,6 @@ void OdeWorld::robot_shapes_W(std::vector<std::vector<Convex>> *out) const
                 break;
             case CollisionShape::kCylinder:
                 v.push_back(Convex::cylinder(T, s.radius, s.length));
-                break;
-            case CollisionShape::kBox:
-                v.push_back(Convex::box(T, s.size));
                 break;
             }
         }

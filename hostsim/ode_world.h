@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "cell.h"
-#include "gjk.h"
+#include "truth_distance.h"
 #include "urdf_robot.h"
 
 namespace hostsim {

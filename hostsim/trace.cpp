@@ -1,182 +1,61 @@
-// hostsim/trace.cpp - trace CSV parser and sampling (see trace.h).
+// hostsim/trace.cpp - trace sampling on the frames of the C reader (see trace.h).
 #include "trace.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 namespace hostsim {
 
-const char *const kSkelJointNames[kNumSkelJoints] = {
-    "HC", "SC", "HEAD", "LS", "LE", "LW", "RS", "RE", "RW", "ABD", "SPINE",
-};
-
 namespace {
 
-constexpr size_t kNumColumns = 2u + 3u * kNumSkelJoints; // t, 33 coordinates, valid
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string trim(const std::string &s)
-{
-    const size_t b = s.find_first_not_of(" \t\r");
-    if (b == std::string::npos) {
-        return std::string();
-    }
-    const size_t e = s.find_last_not_of(" \t\r");
-    return s.substr(b, e - b + 1u);
-}
-
-std::vector<std::string> split_csv(const std::string &line)
-{
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream ss(line);
-    while (std::getline(ss, cell, ',')) {
-        cells.push_back(trim(cell));
-    }
-    if (!line.empty() && line.back() == ',') {
-        cells.push_back(std::string()); // a trailing empty cell
-    }
-    return cells;
-}
-
-std::vector<std::string> expected_header()
-{
-    std::vector<std::string> h{"t"};
-    for (int j = 0; j < kNumSkelJoints; j++) {
-        for (const char *axis : {"_x", "_y", "_z"}) {
-            h.push_back(std::string(kSkelJointNames[j]) + axis);
-        }
-    }
-    h.push_back("valid");
-    return h;
-}
-
-enum class Cell { kNumber, kMissing, kJunk, kInfinite };
-
-// A coordinate or t cell: a finite number, missing (empty or NaN), or junk.
-Cell parse_cell(const std::string &s, double *v)
-{
-    if (s.empty()) {
-        *v = kNaN;
-        return Cell::kMissing;
-    }
-    std::string lower(s);
-    std::transform(lower.begin(), lower.end(), lower.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (lower == "nan" || lower == "-nan" || lower == "+nan") {
-        *v = kNaN;
-        return Cell::kMissing;
-    }
-    errno = 0;
-    char *end = nullptr;
-    const double x = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end != '\0') {
-        return Cell::kJunk;
-    }
-    if (!std::isfinite(x)) {
-        return Cell::kInfinite;
-    }
-    *v = x;
-    return Cell::kNumber;
-}
-
-std::string where(const std::string &name, int line) { return name + ":" + std::to_string(line) + ": "; }
+constexpr size_t kErrLen = 512u;
 
 } // namespace
 
-bool Trace::load(const std::string &path, std::string *err)
-{
-    std::ifstream in(path);
-    if (!in) {
-        *err = path + ": cannot open trace file";
-        return false;
-    }
-    return parse(in, path, err);
-}
-
-bool Trace::parse(std::istream &in, const std::string &name, std::string *err)
+bool Trace::take(int rc, trace_t *tr, const char *msg, std::string *err)
 {
     rows_.clear();
     valid_rows_.clear();
-    const std::vector<std::string> header = expected_header();
-    bool have_header = false;
-    std::string line;
-    int lineno = 0;
-    while (std::getline(in, line)) {
-        lineno++;
-        const std::string t = trim(line);
-        if (t.empty() || t[0] == '#') {
-            continue;
-        }
-        const std::vector<std::string> cells = split_csv(line);
-        if (!have_header) {
-            if (cells != header) {
-                *err = where(name, lineno) + "bad header: expected \"t,HC_x,HC_y,HC_z,...,SPINE_z,valid\" (" +
-                       std::to_string(kNumColumns) + " columns, joints HC SC HEAD LS LE LW RS RE RW ABD SPINE)";
-                return false;
-            }
-            have_header = true;
-            continue;
-        }
-        if (cells.size() != kNumColumns) {
-            *err = where(name, lineno) + "expected " + std::to_string(kNumColumns) + " columns, found " +
-                   std::to_string(cells.size());
-            return false;
-        }
+    if (rc != 0) {
+        trace_free(tr);
+        *err = msg;
+        return false;
+    }
+    rows_.reserve(tr->n);
+    for (size_t k = 0; k < tr->n; k++) {
+        const trace_frame_t &in = tr->frames[k];
         SkeletonFrame f;
-        double tv = 0.0;
-        if (parse_cell(cells[0], &tv) != Cell::kNumber) {
-            *err = where(name, lineno) + "t must be a finite number, got \"" + cells[0] + "\"";
-            return false;
+        f.t = in.t;
+        f.valid = in.valid;
+        for (size_t j = 0; j < kNumSkelJoints; j++) {
+            f.p_W[j] = Eigen::Vector3d(in.p_W[j][0], in.p_W[j][1], in.p_W[j][2]);
+            f.joint_valid[j] = f.p_W[j].allFinite(); // the reader leaves NaN where a cell was empty
         }
-        if (!rows_.empty() && !(tv > rows_.back().t)) {
-            *err = where(name, lineno) + "t = " + cells[0] + " is not greater than the previous row's t";
-            return false;
-        }
-        f.t = tv;
-        bool all_joints = true;
-        for (int j = 0; j < kNumSkelJoints; j++) {
-            bool joint_ok = true;
-            for (int a = 0; a < 3; a++) {
-                const size_t c = 1u + 3u * static_cast<size_t>(j) + static_cast<size_t>(a);
-                double v = kNaN;
-                const Cell kind = parse_cell(cells[c], &v);
-                if (kind == Cell::kJunk || kind == Cell::kInfinite) {
-                    *err = where(name, lineno) + "column " + header[c] + ": " +
-                           (kind == Cell::kJunk ? "not a number: \"" : "not finite: \"") + cells[c] + "\"";
-                    return false;
-                }
-                joint_ok = joint_ok && (kind == Cell::kNumber);
-                f.p_W[static_cast<size_t>(j)][a] = v;
-            }
-            f.joint_valid[static_cast<size_t>(j)] = joint_ok;
-            all_joints = all_joints && joint_ok;
-        }
-        const std::string &vc = cells[kNumColumns - 1u];
-        if (vc != "0" && vc != "1" && !vc.empty()) {
-            *err = where(name, lineno) + "valid must be 1 or 0, got \"" + vc + "\"";
-            return false;
-        }
-        f.valid = (vc == "1") && all_joints;
         if (f.valid) {
             valid_rows_.push_back(rows_.size());
         }
         rows_.push_back(f);
     }
-    if (!have_header) {
-        *err = where(name, lineno) + "empty trace: no header line";
-        return false;
-    }
-    if (rows_.empty()) {
-        *err = where(name, lineno) + "no data rows after the header";
-        return false;
-    }
+    trace_free(tr);
     return true;
+}
+
+bool Trace::load(const std::string &path, std::string *err)
+{
+    trace_t tr{0, nullptr};
+    char msg[kErrLen] = "";
+    const int rc = trace_load(path.c_str(), &tr, msg, sizeof msg);
+    return take(rc, &tr, msg, err);
+}
+
+bool Trace::parse(const std::string &text, const std::string &name, std::string *err)
+{
+    trace_t tr{0, nullptr};
+    char msg[kErrLen] = "";
+    const int rc = trace_parse(name.c_str(), text.c_str(), &tr, msg, sizeof msg);
+    return take(rc, &tr, msg, err);
 }
 
 namespace {

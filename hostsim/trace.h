@@ -1,21 +1,21 @@
-// hostsim/trace.h - human skeleton traces (DESIGN section 8, "Trace format").
+// hostsim/trace.h - human skeleton traces (docs/DESIGN.md §8, "Trace format"), read by the
+// project's one C reader (firmware/port/host/trace_csv.c, also fwsim's) and sampled here.
 //
-// CSV with a header line, one row per skeleton frame:
-//   t, HC_x, HC_y, HC_z, SC_x, ..., SPINE_z, valid
-// t [s] strictly increasing; positions [m] in the WORLD frame W; valid 1/0. A row with
-// valid = 0, or with an empty or NaN coordinate cell (or an empty valid cell), is an
-// INVALID FRAME: kept and replayed as invalid, not an error. A malformed file (bad header,
-// wrong column count, non-numeric junk, infinite values, t missing or not increasing, no
-// data row) is refused with "file:line: reason". Lines starting with '#' and blank lines
-// are ignored; cells may carry surrounding spaces; CRLF line ends are accepted.
+// The reader's grammar: the header `t,HC_x,HC_y,HC_z,...,SPINE_z,valid` on line 1, one row per
+// frame, t [s] strictly increasing, positions [m] in the WORLD frame W, valid 1/0. A row with
+// valid = 0 or an empty / NaN coordinate cell is an INVALID FRAME: kept and replayed as
+// invalid, not an error. A malformed file (bad header, wrong column count, junk or an
+// infinite value in a cell, t not increasing, an empty line inside, no frame) is refused with
+// "file:line: reason".
 #ifndef HOSTSIM_TRACE_H
 #define HOSTSIM_TRACE_H
 
 #include <Eigen/Core>
 #include <array>
-#include <istream>
 #include <string>
 #include <vector>
+
+#include "trace_csv.h"
 
 namespace hostsim {
 
@@ -23,7 +23,9 @@ namespace hostsim {
 enum SkelJoint : int {
     kHC = 0, kSC, kHEAD, kLS, kLE, kLW, kRS, kRE, kRW, kABD, kSPINE, kNumSkelJoints
 };
-extern const char *const kSkelJointNames[kNumSkelJoints];
+static_assert(kNumSkelJoints == SAFETY_NUM_SKEL_JOINTS, "the trace columns are the firmware's skeleton joints");
+// Their names in the trace header (the C reader's table).
+inline const char *skel_joint_name(int j) { return trace_joint_names[j]; }
 
 struct SkeletonFrame {
     double t = 0.0;                                    // [s] trace time
@@ -34,10 +36,10 @@ struct SkeletonFrame {
 
 class Trace {
 public:
-    // Parse a trace file; false with err = "path:line: reason" on a malformed file.
+    // Read a trace file; false with err = "path:line: reason" on a malformed file.
     bool load(const std::string &path, std::string *err);
-    // Parse from a stream; `name` is used in error messages.
-    bool parse(std::istream &in, const std::string &name, std::string *err);
+    // Read CSV text; `name` stands for the file name in error messages.
+    bool parse(const std::string &text, const std::string &name, std::string *err);
 
     size_t size() const { return rows_.size(); }
     const SkeletonFrame &row(size_t i) const { return rows_[i]; }
@@ -56,6 +58,7 @@ public:
     bool sample_truth(double t, SkeletonFrame *out) const;
 
 private:
+    bool take(int rc, trace_t *tr, const char *msg, std::string *err); // keep the reader's frames
     std::vector<SkeletonFrame> rows_;
     std::vector<size_t> valid_rows_; // indices of the valid rows, increasing
 };

@@ -1,164 +1,195 @@
-// hostsim/truth_distance.cpp - signed distances robot <-> person (see truth_distance.h).
+// hostsim/truth_distance.cpp - signed distances robot <-> person on FCL (see truth_distance.h).
 #include "truth_distance.h"
 
-#include <ccd/ccd.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
+#include <exception>
 
 namespace hostsim {
 
+using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
 namespace {
 
-void ccd_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
+Isometry3d at(const Vector3d &p)
 {
-    const Convex &s = *static_cast<const Convex *>(obj);
-    const Vector3d p = s.support(Vector3d(dir->v[0], dir->v[1], dir->v[2]));
-    ccdVec3Set(out, p.x(), p.y(), p.z());
+    Isometry3d T = Isometry3d::Identity();
+    T.translation() = p;
+    return T;
 }
 
-void ccd_center(const void *obj, ccd_vec3_t *out)
+// A core of no volume (point, segment): the Minkowski difference of two such cores is flat.
+bool flat_core(const Convex &s)
 {
-    const Vector3d p = static_cast<const Convex *>(obj)->center();
-    ccdVec3Set(out, p.x(), p.y(), p.z());
+    const fcl::NODE_TYPE t = s.core->getNodeType();
+    return t == fcl::GEOM_SPHERE || t == fcl::GEOM_CAPSULE;
 }
 
-// Translation of s2 along the unit n that separates the shapes: t(n) = h1(n) + h2(-n),
-// h the support function; the penetration depth is the minimum of t over unit n.
-double separating_translation(const Convex &s1, const Convex &s2, const Vector3d &n)
+// FCL's distance between g1 at T1 and g2 at T2; signed_distance: penetration as a negative
+// distance (GJK + EPA). Nearest points in W.
+double fcl_distance(const Convex::Geometry &g1, const Isometry3d &T1, const Convex::Geometry &g2, const Isometry3d &T2,
+                    bool signed_distance, Vector3d *p1, Vector3d *p2)
 {
-    return s1.support(n).dot(n) - s2.support(-n).dot(n);
+    const double tolerance = signed_distance ? kEpaTolerance : kGjkTolerance;
+    const fcl::DistanceRequestd request(true, signed_distance, 0.0, 0.0, tolerance, fcl::GST_LIBCCD);
+    fcl::DistanceResultd result;
+    fcl::distance(g1.get(), T1, g2.get(), T2, request, result);
+    *p1 = result.nearest_points[0];
+    *p2 = result.nearest_points[1];
+    return result.min_distance;
 }
 
-// Axes across which a shape's support function has a kink (cylinder axis, box axes,
-// segment direction): t(n) is non-smooth on the great circles n . k = 0.
-void kink_axes(const Convex &s, std::vector<Vector3d> *out)
+// Both cores flat (points, segments) and touching: the cores' own penetration depth is 0
+// (their Minkowski difference has no interior), so the depth is exactly margin1 + margin2,
+// along any unit n normal to the cores' span, from the contact point c. (FCL's EPA is not
+// used here: on two concentric spheres it does not terminate.)
+ShapeDistance flat_cores_touching(const Convex &s1, const Convex &s2, const Vector3d &c1, const Vector3d &c2)
 {
-    if (s.core == Convex::kCylinder) {
-        out->push_back(s.R.col(2));
-    } else if (s.core == Convex::kBox) {
-        for (int i = 0; i < 3; i++) {
-            out->push_back(s.R.col(i));
-        }
-    } else if (s.core == Convex::kSegment && (s.b - s.a).norm() > 1e-12) {
-        out->push_back((s.b - s.a).normalized());
+    const auto axis = [](const Convex &s) { return Vector3d(s.T_W_S.linear().col(2)); };
+    const bool seg1 = s1.core->getNodeType() == fcl::GEOM_CAPSULE, seg2 = s2.core->getNodeType() == fcl::GEOM_CAPSULE;
+    Vector3d c = 0.5 * (c1 + c2), n = Vector3d::UnitZ();
+    if (!seg1) {
+        c = s1.T_W_S.translation(); // a point core: the contact is the point itself
+    } else if (!seg2) {
+        c = s2.T_W_S.translation();
     }
-}
-
-// Local minimisation of t(n) on the unit sphere from n: pattern search with a halving step
-// over 8 tangent directions plus, for every kink axis k, the directions +-(k x n) that
-// rotate n about k (they slide along a kink instead of crossing it, where a plain pattern
-// search stalls).
-Vector3d refine_direction(const Convex &s1, const Convex &s2, Vector3d n, double *t)
-{
-    std::vector<Vector3d> kinks;
-    kink_axes(s1, &kinks);
-    kink_axes(s2, &kinks);
-    *t = separating_translation(s1, s2, n);
-    std::vector<Vector3d> dirs;
-    double step = 0.05; // [rad]
-    for (int it = 0; it < 400 && step > 1e-10; it++) {
-        const Vector3d u = n.unitOrthogonal(), v = n.cross(u);
-        dirs.clear();
-        for (int k = 0; k < 8; k++) {
-            const double a = 0.25 * M_PI * k;
-            dirs.push_back(std::cos(a) * u + std::sin(a) * v);
-        }
-        for (const Vector3d &k : kinks) {
-            const Vector3d along = k.cross(n);
-            if (along.norm() > 1e-9) {
-                dirs.push_back(along.normalized());
-                dirs.push_back(-along.normalized());
-            }
-        }
-        bool improved = false;
-        for (const Vector3d &d : dirs) {
-            const Vector3d m = (n + step * d).normalized();
-            const double tm = separating_translation(s1, s2, m);
-            if (tm < *t) {
-                *t = tm;
-                n = m;
-                improved = true;
-                break;
-            }
-        }
-        step = improved ? std::min(2.0 * step, 0.05) : 0.5 * step;
+    if (seg1 && seg2) {
+        const Vector3d k = axis(s1).cross(axis(s2));
+        n = (k.norm() > 1e-9) ? Vector3d(k.normalized()) : axis(s1).unitOrthogonal();
+    } else if (seg1 || seg2) {
+        n = axis(seg1 ? s1 : s2).unitOrthogonal();
     }
-    return n;
-}
-
-// Cores intersect: seed the penetration direction with libccd (GJK + EPA) and with the
-// six axis directions (EPA can return a poor direction for flat or crossing cores), keep
-// the best, refine it; distance = -depth, witnesses = the deepest points along it.
-ShapeDistance penetration(const Convex &s1, const Convex &s2)
-{
-    ccd_t ccd;
-    CCD_INIT(&ccd);
-    ccd.support1 = ccd_support;
-    ccd.support2 = ccd_support;
-    ccd.center1 = ccd_center;
-    ccd.center2 = ccd_center;
-    ccd.max_iterations = 500;
-    ccd.epa_tolerance = 1e-6;
-    ccd.dist_tolerance = 1e-9;
-    ccd_real_t depth = 0.0;
-    ccd_vec3_t dir, pos;
-    std::vector<Vector3d> seeds{Vector3d::UnitX(), -Vector3d::UnitX(), Vector3d::UnitY(),
-                                -Vector3d::UnitY(), Vector3d::UnitZ(), -Vector3d::UnitZ()};
-    std::vector<Vector3d> axes;
-    kink_axes(s1, &axes);
-    for (const Vector3d &k : axes) {
-        seeds.push_back(k);
-        seeds.push_back(-k);
-        // Radial: from the axis through the other shape's centre (cylinder sides).
-        const Vector3d d = s2.center() - s1.center();
-        const Vector3d radial = d - d.dot(k) * k;
-        if (radial.norm() > 1e-9) {
-            seeds.push_back(radial.normalized());
-        }
-    }
-    if (ccdGJKPenetration(&s1, &s2, &ccd, &depth, &dir, &pos) == 0) {
-        const Vector3d d(dir.v[0], dir.v[1], dir.v[2]);
-        if (d.norm() > 0.5) {
-            seeds.insert(seeds.begin(), d.normalized());
-        }
-    }
-    Vector3d best = seeds.front();
-    double t_best = INFINITY;
-    for (const Vector3d &n : seeds) {
-        const double t = separating_translation(s1, s2, n);
-        if (t < t_best) {
-            t_best = t;
-            best = n;
-        }
-    }
-    double t = 0.0;
-    const Vector3d n = refine_direction(s1, s2, best, &t);
     ShapeDistance r;
+    r.distance = -(s1.margin + s2.margin);
+    r.p1 = c + s1.margin * n;
+    r.p2 = c - s2.margin * n;
+    return r;
+}
+
+// A sphere whose centre is in a cylinder (either order): FCL's closed form (collide with
+// contacts: depth = nearest face distance + radius, normal from shape 1 into shape 2, the
+// contact point midway between the deepest points).
+ShapeDistance sphere_in_cylinder(const Convex &s1, const Convex &s2)
+{
+    const fcl::CollisionRequestd request(1u, true);
+    fcl::CollisionResultd result;
+    fcl::collide(s1.shape.get(), s1.T_W_S, s2.shape.get(), s2.T_W_S, request, result);
+    ShapeDistance r;
+    if (result.numContacts() == 0u) { // not expected (the centre is within kCoreTouch): a bound
+        r.distance = -(s1.margin + s2.margin);
+        r.p1 = s1.center_W;
+        r.p2 = s2.center_W;
+        return r;
+    }
+    const fcl::Contactd &c = result.getContact(0);
+    r.distance = -c.penetration_depth;
+    r.p1 = c.pos + 0.5 * c.penetration_depth * c.normal;
+    r.p2 = c.pos - 0.5 * c.penetration_depth * c.normal;
+    return r;
+}
+
+// A segment core touching or inside a cylinder (either order). First against the cylinder
+// shrunk by kEpaTolerance (radius and each cap): apart from it, the segment is at most
+// sqrt(2) kEpaTolerance deep (the cylinder's support exceeds the shrunk one's by at most
+// that), so d = -margin within EPA's own accuracy and FCL's EPA is not asked about a
+// touching configuration (where it has failed its assertions, measured). Deeper: FCL's signed
+// distance of the full shapes (GJK + EPA).
+ShapeDistance segment_in_cylinder(const Convex &s1, const Convex &s2, const Vector3d &c1, const Vector3d &c2)
+{
+    const bool cyl_first = s1.core->getNodeType() == fcl::GEOM_CYLINDER;
+    const Convex &cyl = cyl_first ? s1 : s2, &seg = cyl_first ? s2 : s1;
+    const auto &g = static_cast<const fcl::Cylinderd &>(*cyl.core);
+    const Convex::Geometry shrunk =
+        std::make_shared<const fcl::Cylinderd>(g.radius - kEpaTolerance, g.lz - 2.0 * kEpaTolerance);
+    Vector3d on_shrunk, on_seg;
+    ShapeDistance r;
+    if (fcl_distance(shrunk, cyl.T_W_S, seg.core, seg.T_W_S, false, &on_shrunk, &on_seg) > 0.0) {
+        const Vector3d n = (on_seg - on_shrunk).normalized(); // out of the cylinder
+        r.distance = -seg.margin;
+        const Vector3d p_cyl = on_seg, p_seg = on_seg - seg.margin * n;
+        r.p1 = cyl_first ? p_cyl : p_seg;
+        r.p2 = cyl_first ? p_seg : p_cyl;
+        return r;
+    }
     r.used_epa = true;
-    r.distance = -std::max(t, 0.0);
-    r.p1 = s1.support(n);
-    r.p2 = s2.support(-n);
+    try {
+        r.distance = std::min(fcl_distance(s1.shape, s1.T_W_S, s2.shape, s2.T_W_S, true, &r.p1, &r.p2), 0.0);
+    } catch (const std::exception &) {
+        r.epa_failed = true;
+        r.distance = -seg.margin;
+        r.p1 = c1;
+        r.p2 = c2;
+    }
     return r;
 }
 
 } // namespace
 
+Convex Convex::sphere(const Vector3d &c, double r)
+{
+    Convex s;
+    s.shape = std::make_shared<const fcl::Sphered>(r);
+    s.core = std::make_shared<const fcl::Sphered>(0.0);
+    s.T_W_S = at(c);
+    s.margin = r;
+    s.center_W = c;
+    s.bound_radius = r;
+    return s;
+}
+
+Convex Convex::capsule(const Vector3d &a, const Vector3d &b, double r)
+{
+    const double length = (b - a).norm();
+    if (!(length > 0.0)) {
+        return sphere(a, r);
+    }
+    Convex s;
+    s.shape = std::make_shared<const fcl::Capsuled>(r, length);
+    s.core = std::make_shared<const fcl::Capsuled>(0.0, length);
+    s.T_W_S = at(0.5 * (a + b));
+    s.T_W_S.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), b - a).toRotationMatrix();
+    s.margin = r;
+    s.center_W = 0.5 * (a + b);
+    s.bound_radius = 0.5 * length + r;
+    return s;
+}
+
+Convex Convex::cylinder(const Isometry3d &T, double r, double length)
+{
+    Convex s;
+    s.shape = s.core = std::make_shared<const fcl::Cylinderd>(r, length);
+    s.T_W_S = T;
+    s.center_W = T.translation();
+    s.bound_radius = std::hypot(r, 0.5 * length);
+    return s;
+}
+
 ShapeDistance shape_distance(const Convex &s1, const Convex &s2)
 {
-    const CoreDistance core = gjk_core_distance(s1, s2);
-    if (core.intersect) {
-        return penetration(s1, s2);
-    }
+    Vector3d c1, c2;
+    const double d_core = fcl_distance(s1.core, s1.T_W_S, s2.core, s2.T_W_S, false, &c1, &c2);
     ShapeDistance r;
-    const Vector3d n = (core.p2 - core.p1) / core.distance; // unit, from core 1 toward core 2
-    r.distance = core.distance - s1.margin - s2.margin;
-    r.p1 = core.p1 + s1.margin * n;
-    r.p2 = core.p2 - s2.margin * n;
-    return r;
+    if (d_core > kCoreTouch) {
+        const Vector3d n = (c2 - c1) / (c2 - c1).norm(); // unit, from core 1 toward core 2
+        r.distance = d_core - s1.margin - s2.margin;
+        r.p1 = c1 + s1.margin * n;
+        r.p2 = c2 - s2.margin * n;
+        return r;
+    }
+    if (flat_core(s1) && flat_core(s2)) {
+        return flat_cores_touching(s1, s2, c1, c2);
+    }
+    if (s1.core->getNodeType() == fcl::GEOM_SPHERE || s2.core->getNodeType() == fcl::GEOM_SPHERE) {
+        return sphere_in_cylinder(s1, s2);
+    }
+    return segment_in_cylinder(s1, s2, c1, c2);
 }
 
 void min_robot_human(const std::vector<std::vector<Convex>> &robot, const std::vector<Convex> &human, double none,
@@ -180,8 +211,8 @@ void min_robot_human(const std::vector<std::vector<Convex>> &robot, const std::v
         for (size_t s = 0; s < robot[l].size(); s++) {
             for (size_t h = 0; h < human.size(); h++) {
                 const Convex &a = robot[l][s], &b = human[h];
-                pairs.push_back({(a.center() - b.center()).norm() - a.bound_radius() - b.bound_radius(),
-                                 static_cast<int>(s), static_cast<int>(h)});
+                pairs.push_back({(a.center_W - b.center_W).norm() - a.bound_radius - b.bound_radius, static_cast<int>(s),
+                                 static_cast<int>(h)});
             }
         }
         std::sort(pairs.begin(), pairs.end(), [](const Pair &x, const Pair &y) {

@@ -1,31 +1,76 @@
 // hostsim/truth_distance.h - the true signed distance between the robot's collision
-// geometry and the mannequin (SIM_TRUTH).
+// geometry and the mannequin (SIM_TRUTH), computed by FCL (the Flexible Collision Library,
+// Debian libfcl-dev, on libccd).
 //
-// shape_distance(): cores disjoint (GJK, gjk.h) -> exact surface distance
-// d = |p1 - p2| - margin1 - margin2 with witnesses moved onto the surfaces; this is also
-// exact for overlaps shallower than the margins (the penetration depth of sphere-swept
-// shapes is margin1 + margin2 - core distance). Cores intersecting -> the penetration
-// depth min over unit n of t(n) = h1(n) + h2(-n) (h = support function of the full shape):
-// seeded by libccd's ccdGJKPenetration (GJK + EPA) direction and the six axes, refined by a
-// local pattern search on the unit sphere (libccd's EPA alone is off by ~0.4 mm on curved
-// shapes at a usable tolerance and fails on crossing segments at a tight one); d = -depth,
-// witnesses = the deepest points of each shape along n.
+// A Convex is one primitive in the world frame W: sphere, capsule (segment + radius) or
+// cylinder. Spheres and capsules are sphere-swept: a CORE (a point, a segment) plus a margin
+// (the radius); a cylinder is its own core with margin 0. (No boxes: FCL 0.7's signed
+// distance does not terminate when a sphere centre or a segment end lies on a box corner,
+// measured; the URDF loader refuses box collision geometry.)
+//
+// shape_distance(s1, s2):
+//   1. FCL's distance between the two cores (FCL's closed forms for sphere-sphere,
+//      sphere-capsule, sphere-cylinder and capsule-capsule, its GJK for cylinder-capsule,
+//      tolerance kGjkTolerance). Cores apart (> kCoreTouch): d = d_core - margin1 - margin2,
+//      witnesses moved onto the surfaces along the core witness line. Exact when the shapes
+//      are apart and also for overlaps shallower than the margins (the penetration depth of
+//      sphere-swept shapes is margin1 + margin2 - d_core).
+//   2. Cores touching, both flat (points, segments: their Minkowski difference has no
+//      interior, so the cores' own depth is 0): d = -(margin1 + margin2) exactly, along a
+//      normal of the cores' span. (FCL 0.7's EPA does not terminate on concentric spheres.)
+//   3. A sphere centre in a cylinder: FCL's closed form (collide with contacts), exact.
+//   4. A segment in a cylinder: if it misses the cylinder shrunk by kEpaTolerance, it is at
+//      most sqrt(2) kEpaTolerance deep and d = -margin; otherwise FCL's signed distance of
+//      the full shapes (GJK + EPA, tolerance kEpaTolerance), d = -depth within about
+//      kEpaTolerance, witnesses = FCL's nearest points. If FCL throws, d = -margin, which
+//      the true signed distance does not exceed; epa_failed is set.
 // min_robot_human(): every (robot shape, human part) pair, culled by bounding spheres
 // against the running per-link minimum, so the result equals the brute-force minimum.
 #ifndef HOSTSIM_TRUTH_DISTANCE_H
 #define HOSTSIM_TRUTH_DISTANCE_H
 
+#include <Eigen/Geometry>
+#include <memory>
 #include <vector>
 
-#include "gjk.h"
+namespace fcl {
+template <typename S> class CollisionGeometry;
+}
 
 namespace hostsim {
+
+// [m] core separation at or below which the cores are taken as intersecting.
+constexpr double kCoreTouch = 1e-9;
+// [m] FCL's GJK tolerance for the distance of separated cores.
+constexpr double kGjkTolerance = 1e-12;
+// [m] FCL's GJK/EPA tolerance for a segment in a cylinder. FCL 0.7's EPA asserts (aborts) on
+// curved shapes at tighter tolerances (seeded random pairs of spheres, capsules, cylinders
+// and boxes: 1e-7: 6 of 50 batches of 200 aborted; 1e-6: none of 500).
+constexpr double kEpaTolerance = 1e-6;
+
+struct Convex {
+    using Geometry = std::shared_ptr<const fcl::CollisionGeometry<double>>;
+    Geometry shape;                                       // the full shape, in its frame S
+    Geometry core;                                        // the shape minus its margin, frame S
+    Eigen::Isometry3d T_W_S = Eigen::Isometry3d::Identity(); // pose of S in W (FCL: capsule and
+                                                             // cylinder along z, centred)
+    double margin = 0.0;                                  // [m] swept-sphere radius (0: cylinder)
+    Eigen::Vector3d center_W = Eigen::Vector3d::Zero();   // [m] a point inside the shape (W)
+    double bound_radius = 0.0;                            // [m] sphere about center_W holding the shape
+
+    static Convex sphere(const Eigen::Vector3d &c, double r);
+    // Capsule: the segment a-b [m, W] swept by r; a == b gives the sphere.
+    static Convex capsule(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double r);
+    // Cylinder of radius r and length `length` along the z axis of pose T (URDF and ODE).
+    static Convex cylinder(const Eigen::Isometry3d &T, double r, double length);
+};
 
 struct ShapeDistance {
     double distance = 0.0;                        // [m] signed: < 0 = penetration depth
     Eigen::Vector3d p1 = Eigen::Vector3d::Zero(); // [m] witness on shape 1 (W)
     Eigen::Vector3d p2 = Eigen::Vector3d::Zero(); // [m] witness on shape 2 (W)
-    bool used_epa = false;                        // libccd penetration was needed
+    bool used_epa = false;                        // case 4: FCL's signed distance (GJK + EPA)
+    bool epa_failed = false;                      // FCL threw: distance = -(margin1 + margin2)
 };
 
 ShapeDistance shape_distance(const Convex &s1, const Convex &s2);

@@ -68,18 +68,13 @@ bool add_link(const urdf::Link &l, const Eigen::Isometry3d &T_L_X, LinkModel *g,
             s.length = cy.length;
             break;
         }
-        case urdf::Geometry::BOX: {
-            const auto &b = static_cast<const urdf::Box &>(*c->geometry);
-            s.kind = CollisionShape::kBox;
-            s.size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
-            break;
-        }
         default:
-            *err = "link " + l.name + ": mesh collision geometry is not supported (use sphere, cylinder, box)";
+            // Boxes too: FCL 0.7's signed distance does not terminate when a sphere or segment
+            // end lies on a box corner (hostsim/truth_distance.h).
+            *err = "link " + l.name + ": only sphere and cylinder collision geometry is supported (the ground truth)";
             return false;
         }
-        if (!(s.radius >= 0.0) || !(s.length >= 0.0) || !(s.size.minCoeff() >= 0.0) ||
-            (s.kind != CollisionShape::kBox && !(s.radius > 0.0))) {
+        if (!(s.radius > 0.0) || !(s.length >= 0.0)) {
             *err = "link " + l.name + ": collision geometry with a non-positive size";
             return false;
         }

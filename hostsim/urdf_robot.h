@@ -3,8 +3,8 @@
 // Accepted URDFs: a serial chain of revolute (or continuous) joints from the root link,
 // with exactly kNumJoints of them; fixed joints are allowed anywhere and merge their child
 // link (mass, inertia and collision geometry) into the parent, so "links" below are rigid
-// groups named after their first link. Collision geometry: sphere, cylinder, box (mesh is
-// refused: the ground-truth distance needs convex primitives). Every moving group needs a
+// groups named after their first link. Collision geometry: sphere and cylinder (mesh and box
+// are refused: the ground truth, truth_distance.h, handles these robustly). Every moving group needs a
 // positive mass and a positive-definite inertia; every joint positive velocity and effort
 // limits and q_min < q_max.
 #ifndef HOSTSIM_URDF_ROBOT_H
@@ -20,11 +20,10 @@ namespace hostsim {
 constexpr int kNumJoints = 7; // the Panda; PANDA_STATUS num_joints
 
 struct CollisionShape {
-    enum Kind { kSphere, kCylinder, kBox };
+    enum Kind { kSphere, kCylinder };
     Kind kind = kSphere;
     double radius = 0.0;                      // [m] sphere / cylinder radius
     double length = 0.0;                      // [m] cylinder length along the shape's z axis
-    Eigen::Vector3d size = Eigen::Vector3d::Zero(); // [m] box full extents (x, y, z)
     Eigen::Isometry3d T_L_S = Eigen::Isometry3d::Identity(); // shape pose in its link frame L
 };
 

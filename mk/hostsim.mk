@@ -4,21 +4,29 @@
 #   $(BUILD)/sim/{host,asan}/libhostsim.a  everything but main.cpp, for the tests
 #   $(BUILD)/sim/{host,asan}/test_*      CMocka tests from tests/sim/test_*.{c,cpp}; the ones
 #                                        that run the binary (test_hostsim_*) are host only
-# hostsim links the generated LCM types ($(LCMTYPES_LIB)) and, from the firmware, only
-# what hrc_crc needs (fw_crc32 in $(BUILD)/host/libfw.a).
+# hostsim links the generated LCM types ($(LCMTYPES_LIB)), the project's C trace reader
+# (firmware/port/host/trace_csv.c, compiled into libhostsim.a in each variant) and, from the
+# firmware, what hrc_crc and the reader need ($(BUILD)/host/libfw.a). Ground truth: FCL.
 include mk/lcmtypes.mk
 
 HOSTSIM_SRCS     := $(sort $(wildcard hostsim/*.cpp))
 HOSTSIM_LIB_SRCS := $(filter-out hostsim/main.cpp,$(HOSTSIM_SRCS))
 HOSTSIM_BIN      := $(BUILD)/bin/hostsim
 HOSTSIM_CXXFLAGS := -std=c++17 -O2 -g -Wall -Wextra -Werror -Wshadow -ffp-contract=off \
-                    -isystem /usr/include/eigen3 -I. $(LCMTYPES_INC) $(FW_INC)
-HOSTSIM_LIBS     := -lode -lccd -lurdfdom_model -lcjson $(LCM_LIBS) -lpthread -lm
+                    -isystem /usr/include/eigen3 -I. $(LCMTYPES_INC) $(FW_INC) -Ifirmware/port/host
+HOSTSIM_PORT_SRCS := firmware/port/host/trace_csv.c
+HOSTSIM_LIBS     := -lode -lfcl -lurdfdom_model -lcjson $(LCM_LIBS) -lpthread -lm
 
 # $(1) = variant (host | asan), $(2) = extra flags, $(3) = lcmtypes library.
 define HOSTSIM_VARIANT
-hostsim_$(1)_OBJS := $$(patsubst hostsim/%.cpp,$(BUILD)/sim/$(1)/obj/%.o,$(HOSTSIM_LIB_SRCS))
+hostsim_$(1)_OBJS := $$(patsubst hostsim/%.cpp,$(BUILD)/sim/$(1)/obj/%.o,$(HOSTSIM_LIB_SRCS)) \
+                     $$(patsubst firmware/port/host/%.c,$(BUILD)/sim/$(1)/obj/port/%.o,$(HOSTSIM_PORT_SRCS))
 hostsim_$(1)_LIB  := $(BUILD)/sim/$(1)/libhostsim.a
+
+$(BUILD)/sim/$(1)/obj/port/%.o: firmware/port/host/%.c
+	@mkdir -p $$(@D)
+	@echo "  CC  [sim $(1)] $$<"
+	$(Q)$$(CC) $(PORT_CFLAGS) $(2) -MMD -MP -c $$< -o $$@
 
 $(BUILD)/sim/$(1)/obj/%.o: hostsim/%.cpp $(LCMTYPES_STAMP)
 	@mkdir -p $$(@D)

@@ -14,7 +14,7 @@ PACKAGES=(
   libode-dev                            # host simulator physics
   liblcm-dev liblcm-bin                 # LCM transport, lcm-gen, lcm-logger
   libsodium-dev                         # HMAC-SHA256 of the safety inputs (lcmtypes/hrc_auth.c)
-  libccd-dev                            # simulator ground-truth distances (GJK/EPA)
+  libfcl-dev libccd-dev                 # simulator ground-truth distances (FCL on libccd: GJK/EPA)
   libcmocka-dev                         # unit-test framework
   liburdfdom-dev                        # URDF parsing (hostsim, URDF test)
   libcjson-dev                          # JSON for fwcli and scenario files (not a hand parser)

@@ -17,7 +17,7 @@ inline std::string trace_header()
     std::string h = "t";
     for (int j = 0; j < hostsim::kNumSkelJoints; j++) {
         for (const char *a : {"_x", "_y", "_z"}) {
-            h += std::string(",") + hostsim::kSkelJointNames[j] + a;
+            h += std::string(",") + hostsim::skel_joint_name(j) + a;
         }
     }
     return h + ",valid\n";

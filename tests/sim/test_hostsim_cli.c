@@ -51,7 +51,7 @@ static void test_a_missing_or_malformed_trace_is_refused_with_file_and_line(void
 {
     (void)state;
     const char *missing[] = {"--trace", "/nonexistent/trace.csv", NULL};
-    expect_run(missing, 2, "/nonexistent/trace.csv: cannot open trace file");
+    expect_run(missing, 2, "/nonexistent/trace.csv: cannot open");
     char path[64], where[96];
     temp_file("t,HC_x,HC_y\n0,1,2\n", path, sizeof path);
     const char *bad[] = {"--trace", path, NULL};

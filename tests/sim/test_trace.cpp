@@ -1,6 +1,8 @@
-// tests/sim/test_trace.cpp - the trace CSV parser and the skeleton player: valid and
-// invalid frames, refusal of malformed files with file:line, linear interpolation (sensor
-// view and ground truth), the 30 Hz capture schedule, and seeded jitter / dropouts.
+// tests/sim/test_trace.cpp - hostsim's traces through the shared C reader
+// (firmware/port/host/trace_csv.c, hostsim::Trace on top) and the skeleton player: valid and
+// invalid frames and per-joint validity, refusal of malformed files with file:line,
+// linear interpolation (sensor view and ground truth), the 30 Hz capture schedule, and
+// seeded jitter / dropouts.
 #include <filesystem>
 #include <sstream>
 
@@ -16,11 +18,7 @@ using simtest::trace_row;
 
 namespace {
 
-bool parse(const std::string &text, Trace *tr, std::string *err)
-{
-    std::istringstream in(text);
-    return tr->parse(in, "mem.csv", err);
-}
+bool parse(const std::string &text, Trace *tr, std::string *err) { return tr->parse(text, "mem.csv", err); }
 
 // Expect refusal with "mem.csv:<line>:" and `what` in the message.
 void expect_refused(const std::string &text, int line, const char *what)
@@ -39,42 +37,57 @@ void expect_refused(const std::string &text, int line, const char *what)
 void test_a_well_formed_trace_parses_with_its_valid_and_invalid_frames(void **)
 {
     const auto nan_lw = [](int j, int a) { return (j == kLW && a == 1) ? NAN : 0.5 + 0.1 * j + 0.01 * a; };
-    const std::string text = "# synthetic\n" + trace_header() + trace_row(0.0, linear_person(0.0, 1.0)) +
-                             trace_row(0.1, linear_person(0.1, 1.0), "0") + "\n" + trace_row(0.2, nan_lw) +
-                             trace_row(0.3, linear_person(0.3, 1.0), "");
+    const std::string text = trace_header() + trace_row(0.0, linear_person(0.0, 1.0)) +
+                             trace_row(0.1, linear_person(0.1, 1.0), "0") + trace_row(0.2, nan_lw) +
+                             trace_row(0.3, linear_person(0.3, 1.0)) + "0.4" + std::string(33, ',') + "nan,1\n";
     Trace tr;
     std::string err;
     if (!parse(text, &tr, &err)) {
         fail_msg("%s", err.c_str());
     }
-    assert_int_equal(tr.size(), 4);
+    assert_int_equal(tr.size(), 5);
     assert_true(tr.row(0).valid);
     assert_false(tr.row(1).valid);          // valid = 0
     assert_true(tr.row(1).joint_valid[kHC]); // its joints were still measured
-    assert_false(tr.row(2).valid);          // a NaN cell
+    assert_false(tr.row(2).valid);          // an empty cell
     assert_false(tr.row(2).joint_valid[kLW]);
+    assert_true(std::isnan(tr.row(2).p_W[kLW].y()));
     assert_true(tr.row(2).joint_valid[kRW]);
-    assert_false(tr.row(3).valid); // an empty valid cell
+    assert_true(tr.row(3).valid);
     assert_close(tr.row(0).p_W[kSPINE].z(), 1.0 + 0.02, 1e-15);
+    assert_close(tr.row(3).t, 0.3, 0.0);
+    assert_false(tr.row(4).valid); // every cell empty or nan, valid = 1
+    for (int j = 0; j < kNumSkelJoints; j++) {
+        assert_false(tr.row(4).joint_valid[static_cast<size_t>(j)]);
+    }
+    assert_true(tr.has_valid_row());
 }
 
+// The shared reader's refusals, as hostsim reports them (the file name and line first).
 void test_malformed_traces_are_refused_with_file_and_line(void **)
 {
     const std::string h = trace_header();
     const std::string r0 = trace_row(0.0, linear_person(0.0, 0.0));
     expect_refused("t,HC_x\n", 1, "bad header");
-    expect_refused("\n# c\n" + h.substr(0, h.size() - 7) + "\n", 3, "bad header"); // no valid column
-    expect_refused(h + r0 + "0.1,1,2\n", 3, "expected 35 columns, found 3");
-    expect_refused(h + r0 + r0, 3, "not greater");                                  // t repeats
-    expect_refused(h + trace_row(0.2, linear_person(0, 0)) + r0, 3, "not greater"); // t decreases
+    expect_refused("# a comment\n" + h + r0, 1, "bad header"); // the header is line 1
+    expect_refused(h.substr(0, h.size() - 7) + "\n" + r0, 1, "bad header"); // no valid column
+    expect_refused(h + r0 + "0.1,1,2\n", 3, "expected 35 columns");
+    expect_refused(h + r0 + r0, 3, "does not increase");                                  // t repeats
+    expect_refused(h + trace_row(0.2, linear_person(0, 0)) + r0, 3, "does not increase"); // t decreases
     std::string junk = r0;
     junk.replace(junk.find(',') + 1, 1, "abc");
-    expect_refused(h + junk, 2, "not a number: \"abc");
-    expect_refused(h + trace_row(0.0, [](int j, int) { return j == kHEAD ? INFINITY : 0.0; }), 2, "not finite");
+    expect_refused(h + junk, 2, "HC_x is not a number");
+    expect_refused(h + trace_row(0.0, [](int j, int) { return j == kHEAD ? INFINITY : 0.0; }), 2, "HEAD_x is not a number");
     expect_refused(h + trace_row(0.0, linear_person(0, 0), "2"), 2, "valid must be 1 or 0");
-    expect_refused(h + trace_row(NAN, linear_person(0, 0)), 2, "t must be a finite number");
-    expect_refused(h, 1, "no data rows");
-    expect_refused("", 0, "no header");
+    expect_refused(h + trace_row(0.0, linear_person(0, 0), ""), 2, "valid must be 1 or 0");
+    expect_refused(h + trace_row(NAN, linear_person(0, 0)), 2, "t is not a finite number");
+    expect_refused(h + r0 + "\n" + trace_row(0.1, linear_person(0, 0)), 3, "empty line inside the trace");
+    expect_refused(h, 1, "no frames");
+    expect_refused("", 1, "empty file");
+    Trace tr;
+    std::string err;
+    assert_false(tr.load("/nonexistent/trace.csv", &err));
+    assert_true(err.find("/nonexistent/trace.csv: cannot open") == 0u);
 }
 
 void test_sampling_interpolates_linearly_between_rows(void **)

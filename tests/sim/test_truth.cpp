@@ -1,8 +1,9 @@
-// tests/sim/test_truth.cpp - the ground-truth distance (hostsim/gjk.cpp, truth_distance.cpp)
-// against hand-computed cases (sphere-sphere, capsule-capsule, cylinder-sphere/capsule,
-// penetration through libccd's EPA), against independent references on seeded random cases
-// (segment-segment and point-cylinder distances by nested ternary search of a convex
-// function), and the culled robot-vs-person minimum against brute force.
+// tests/sim/test_truth.cpp - the ground-truth distance (hostsim/truth_distance.cpp on FCL)
+// against closed forms (sphere-sphere, capsule-capsule, cylinder-sphere/capsule; penetration:
+// crossing, concentric and collinear sphere-swept shapes and a sphere in a cylinder exactly,
+// a capsule in a cylinder through FCL's EPA within kEpaTolerance), against independent references on
+// seeded random cases (segment-segment and point-cylinder distances by nested ternary search
+// of a convex function), and the culled robot-vs-person minimum against brute force.
 #include <cmath>
 
 #include "hostsim/truth_distance.h"
@@ -85,53 +86,102 @@ void test_cylinder_against_sphere_on_cap_side_and_rim(void **)
                  1e-9);
 }
 
-void test_deep_penetration_uses_libccd_and_gives_the_depth(void **)
+void test_penetrating_sphere_swept_shapes_are_exact_without_epa(void **)
 {
-    const Convex cyl = Convex::cylinder(pose(Vector3d::Zero()), 0.2, 1.0);
-    // Sphere centre inside the cylinder, 0.05 below the top cap: depth 0.05 + 0.1 (out through the cap).
-    const ShapeDistance d = shape_distance(cyl, Convex::sphere(Vector3d(0, 0, 0.45), 0.1));
-    assert_true(d.used_epa);
-    assert_close(d.distance, -0.15, 1e-8);
-    expect_vec(d.p2, Vector3d(0, 0, 0.35), 1e-6); // the sphere's deepest point, below the cap
-    // Two crossing capsules whose axes intersect: depth = r1 + r2 (separate along z).
+    // Two crossing capsules whose axes intersect (x and y axes): depth = r1 + r2, separating
+    // along the normal of their plane (z).
     const ShapeDistance c = shape_distance(Convex::capsule(Vector3d(-1, 0, 0), Vector3d(1, 0, 0), 0.05),
                                            Convex::capsule(Vector3d(0, -1, 0), Vector3d(0, 1, 0), 0.1));
-    assert_true(c.used_epa);
-    assert_close(c.distance, -0.15, 1e-8);
+    assert_false(c.used_epa);
+    assert_close(c.distance, -0.15, 1e-12);
+    assert_close(std::fabs(c.p1.z() - c.p2.z()), 0.15, 1e-12);
+    expect_vec(Vector3d(c.p1.x(), c.p1.y(), 0), Vector3d::Zero(), 1e-12);
+    // Concentric spheres (FCL's EPA does not terminate on these): r1 + r2.
+    const ShapeDistance s = shape_distance(Convex::sphere(Vector3d(1, 2, 3), 0.1), Convex::sphere(Vector3d(1, 2, 3), 0.05));
+    assert_false(s.used_epa);
+    assert_close(s.distance, -0.15, 1e-12);
+    assert_close((s.p1 - s.p2).norm(), 0.15, 1e-12);
+    // A sphere centred on a capsule's axis, and two collinear overlapping capsules.
+    assert_close(shape_distance(Convex::capsule(Vector3d(0, 0, -0.5), Vector3d(0, 0, 0.5), 0.05),
+                                Convex::sphere(Vector3d(0, 0, 0.2), 0.07)).distance, -0.12, 1e-12);
+    assert_close(shape_distance(Convex::capsule(Vector3d(0, 0, -0.5), Vector3d(0, 0, 0.5), 0.05),
+                                Convex::capsule(Vector3d(0, 0, 0.2), Vector3d(0, 0, 1.2), 0.05)).distance, -0.1, 1e-12);
+    // Shallow sphere-capsule overlap: margins - core distance, witnesses on the surfaces.
+    const ShapeDistance o = shape_distance(Convex::sphere(Vector3d(0.1, 0, 0.3), 0.05),
+                                           Convex::capsule(Vector3d(0, 0, 0), Vector3d(0, 0, 1), 0.08));
+    assert_false(o.used_epa);
+    assert_close(o.distance, 0.1 - 0.13, 1e-12);
+    expect_vec(o.p1, Vector3d(0.05, 0, 0.3), 1e-12);
+    expect_vec(o.p2, Vector3d(0.08, 0, 0.3), 1e-12);
 }
 
-// Sphere centres inside a cylinder or a box core: depth = nearest face distance + radius.
-// Bound: the reported depth is never smaller than the true one (t(n) >= depth for every n)
-// and at most 1e-9 m larger.
+void test_deep_penetration_into_a_cylinder_gives_the_depth(void **)
+{
+    const Convex cyl = Convex::cylinder(pose(Vector3d::Zero()), 0.2, 1.0);
+    // Sphere centre inside the cylinder, 0.05 below the top cap: depth 0.05 + 0.1 (out through
+    // the cap), FCL's closed form.
+    const ShapeDistance d = shape_distance(cyl, Convex::sphere(Vector3d(0, 0, 0.45), 0.1));
+    assert_false(d.used_epa);
+    assert_close(d.distance, -0.15, 1e-12);
+    expect_vec(d.p1, Vector3d(0, 0, 0.5), 1e-12);  // the cylinder's deepest point in the sphere
+    expect_vec(d.p2, Vector3d(0, 0, 0.35), 1e-12); // the sphere's deepest point, below the cap
+    // Sphere centre exactly on the rim (the cores touch): depth = the sphere's radius.
+    assert_close(shape_distance(cyl, Convex::sphere(Vector3d(0.2, 0, 0.5), 0.05)).distance, -0.05, 1e-12);
+    // A capsule through the cylinder along x at z = 0.35 (FCL's GJK + EPA): out through the
+    // cap 0.15 + 0.05, sideways 0.2 + 0.05; either order of the shapes.
+    const Convex through = Convex::capsule(Vector3d(-1, 0, 0.35), Vector3d(1, 0, 0.35), 0.05);
+    const ShapeDistance t = shape_distance(cyl, through);
+    assert_true(t.used_epa);
+    assert_false(t.epa_failed);
+    assert_close(t.distance, -0.2, kEpaTolerance);
+    assert_close((t.p1 - t.p2).norm(), 0.2, kEpaTolerance); // separating translation
+    assert_close(shape_distance(through, cyl).distance, -0.2, kEpaTolerance);
+    // A capsule whose axis only touches the cylinder (an end on the barrel, on the rim, along
+    // the cap): the depth is its radius, without EPA (where FCL's EPA has failed assertions);
+    // FCL's GJK converges to about 4e-7 m at a touching rim.
+    const Convex touching[] = {Convex::capsule(Vector3d(0.2, 0, 0), Vector3d(0.5, 0.3, 0.15), 0.05),
+                               Convex::capsule(Vector3d(0.4, 0, 0.8), Vector3d(0, 0.2, 0.5), 0.04),
+                               Convex::capsule(Vector3d(-0.1, 0, 0.5), Vector3d(0.1, 0, 0.5), 0.03)};
+    const double radius[] = {0.05, 0.04, 0.03};
+    for (int k = 0; k < 3; k++) {
+        const ShapeDistance e = shape_distance(touching[k], cyl);
+        assert_false(e.used_epa);
+        assert_close(e.distance, -radius[k], kEpaTolerance);
+    }
+}
+
+// Seeded: sphere centres inside a cylinder, depth = nearest face distance + radius (FCL's
+// closed form, exact); capsules parallel to the axis inside it, depth = min(r - rho,
+// h/2 - z_min, h/2 + z_max) + radius (FCL's EPA, within kEpaTolerance).
 void test_random_deep_penetrations_match_the_nearest_face_depth(void **)
 {
     test_rng_t rng;
     test_rng_seed(&rng, 31337u);
-    double worst = 0.0;
+    double worst_sphere = 0.0, worst_capsule = 0.0;
     for (int n = 0; n < 200; n++) {
         const Vector3d axis = rand_point(&rng, -1, 1).normalized();
         const Isometry3d T = pose(rand_point(&rng, -0.5, 0.5), Eigen::AngleAxisd(test_rng_uniform(&rng, 0, M_PI), axis));
-        const double r = 0.1, h = 0.15, rs = test_rng_uniform(&rng, 0.01, 0.05);
-        const bool box = (n % 2) == 1;
-        // A point well inside the core, in core coordinates.
+        const double r = 0.1, h = 0.3, rs = test_rng_uniform(&rng, 0.01, 0.05);
+        const Convex cyl = Convex::cylinder(T, r, h);
+        // A point well inside, in cylinder coordinates, and an axial segment from it.
         const Vector3d q(test_rng_uniform(&rng, -0.06, 0.06), test_rng_uniform(&rng, -0.06, 0.06),
-                         test_rng_uniform(&rng, -0.12, 0.12));
-        if (!box && std::hypot(q.x(), q.y()) > 0.09) {
-            continue;
-        }
-        const double face = box ? std::min({r - std::fabs(q.x()), r - std::fabs(q.y()), h - std::fabs(q.z())})
-                                : std::min(r - std::hypot(q.x(), q.y()), h - std::fabs(q.z()));
-        const Convex core = box ? Convex::box(T, Vector3d(2 * r, 2 * r, 2 * h)) : Convex::cylinder(T, r, 2 * h);
-        const ShapeDistance d = shape_distance(core, Convex::sphere(T * q, rs));
-        // The reported depth is an upper bound (t(n) >= depth for every n) and close to it.
-        const double err = -(face + rs) - d.distance;
-        worst = std::max(worst, err);
-        if (!d.used_epa || err < -1e-12 || err > 1e-9) {
-            fail_msg("case %d (seed 31337, %s): distance %.9f, expected %.9f", n, box ? "box" : "cylinder", d.distance,
-                     -(face + rs));
+                         test_rng_uniform(&rng, -0.12, 0.05));
+        const double len = test_rng_uniform(&rng, 0.01, 0.07), rho = std::hypot(q.x(), q.y());
+        const double face = std::min(r - rho, 0.5 * h - std::fabs(q.z()));
+        const ShapeDistance ds = shape_distance(cyl, Convex::sphere(T * q, rs));
+        const double es = std::fabs(ds.distance - -(face + rs));
+        const double depth_c = std::min({r - rho, 0.5 * h - q.z(), 0.5 * h + q.z() + len}) + rs;
+        const ShapeDistance dc = shape_distance(Convex::capsule(T * q, T * Vector3d(q + Vector3d(0, 0, len)), rs), cyl);
+        const double ec = std::fabs(dc.distance - -depth_c);
+        worst_sphere = std::max(worst_sphere, es);
+        worst_capsule = std::max(worst_capsule, ec);
+        if (es > 1e-12 || ec > kEpaTolerance || !dc.used_epa || dc.epa_failed) {
+            fail_msg("case %d (seed 31337): sphere %.12f vs %.12f, capsule %.9f vs %.9f", n, ds.distance, -(face + rs),
+                     dc.distance, -depth_c);
         }
     }
-    print_message("penetration depth vs nearest face, worst error: %.3g m\n", worst);
+    print_message("deep penetration of a cylinder over 200 cases, worst error: sphere %.3g m, capsule %.3g m\n",
+                  worst_sphere, worst_capsule);
 }
 
 // Reference: minimum over t in [0, 1] of a convex f(t) by ternary search.
@@ -206,7 +256,7 @@ void test_random_cylinder_pairs_match_the_point_cylinder_reference(void **)
         const double es = std::fabs(shape_distance(cyl, Convex::sphere(p, rs)).distance - (ref_s - rs));
         const double ec = std::fabs(shape_distance(cyl, Convex::capsule(p, p2, rs)).distance - (ref_c - rs));
         worst = std::max(worst, std::max(es, ec));
-        if (es > 1e-6 || ec > 1e-6) {
+        if (es > 1e-9 || ec > 1e-9) {
             fail_msg("case %d (seed 777): sphere error %.3g, capsule error %.3g", n, es, ec);
         }
     }
@@ -263,7 +313,8 @@ int main(void)
         cmocka_unit_test(test_sphere_sphere_distance_and_witnesses),
         cmocka_unit_test(test_capsule_capsule_parallel_crossing_and_end_to_end),
         cmocka_unit_test(test_cylinder_against_sphere_on_cap_side_and_rim),
-        cmocka_unit_test(test_deep_penetration_uses_libccd_and_gives_the_depth),
+        cmocka_unit_test(test_penetrating_sphere_swept_shapes_are_exact_without_epa),
+        cmocka_unit_test(test_deep_penetration_into_a_cylinder_gives_the_depth),
         cmocka_unit_test(test_random_deep_penetrations_match_the_nearest_face_depth),
         cmocka_unit_test(test_random_capsule_pairs_match_the_segment_reference),
         cmocka_unit_test(test_random_cylinder_pairs_match_the_point_cylinder_reference),

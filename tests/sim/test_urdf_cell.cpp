@@ -99,7 +99,8 @@ void test_bad_urdfs_are_refused_with_a_reason(void **)
     expect_refused("<robot name=\"r\"><link name=\"a\"></robot", "not a valid URDF");
     expect_refused(chain(6), "expected a serial chain of 7 revolute joints");
     expect_refused(chain(7, 3, "prismatic"), "only revolute, continuous and fixed joints");
-    expect_refused(chain(7, 4, "revolute", "<mesh filename=\"x.stl\"/>"), "mesh collision geometry is not supported");
+    expect_refused(chain(7, 4, "revolute", "<mesh filename=\"x.stl\"/>"), "link l4: only sphere and cylinder collision");
+    expect_refused(chain(7, 2, "revolute", "<box size=\"0.1 0.1 0.1\"/>"), "link l2: only sphere and cylinder collision");
     // urdfdom itself refuses a revolute joint without <limit>; a continuous one passes it,
     // but the servo needs its velocity and effort limits.
     std::string no_limit = chain(7, 1, "continuous");

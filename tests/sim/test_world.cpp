@@ -243,9 +243,8 @@ Trace person_with_head_at(const Vector3d &head, const Vector3d &far)
 {
     const auto f = [&](int j, int a) { return (j == kHEAD) ? head[a] : far[a]; };
     Trace tr;
-    std::istringstream in(simtest::trace_header() + simtest::trace_row(0.0, f) + simtest::trace_row(10.0, f));
     std::string err;
-    if (!tr.parse(in, "mem", &err)) {
+    if (!tr.parse(simtest::trace_header() + simtest::trace_row(0.0, f) + simtest::trace_row(10.0, f), "mem", &err)) {
         fail_msg("%s", err.c_str());
     }
     return tr;

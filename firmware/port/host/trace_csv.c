@@ -11,8 +11,8 @@
 #include <string.h>
 #include <strings.h>
 
-static const char *const JOINTS[SAFETY_NUM_SKEL_JOINTS] = {"HC", "SC", "HEAD", "LS", "LE", "LW",
-                                                           "RS", "RE", "RW", "ABD", "SPINE"};
+const char *const trace_joint_names[SAFETY_NUM_SKEL_JOINTS] = {"HC", "SC", "HEAD", "LS", "LE", "LW",
+                                                              "RS", "RE", "RW", "ABD", "SPINE"};
 #define N_COLS (1u + 3u * SAFETY_NUM_SKEL_JOINTS + 1u)
 
 static int fail(char *err, size_t len, const char *name, int line, const char *fmt, ...)
@@ -35,7 +35,7 @@ static void expected_header(char *buf, size_t len)
     for (unsigned j = 0; j < SAFETY_NUM_SKEL_JOINTS; j++) {
         for (unsigned a = 0; a < 3; a++) {
             const size_t used = strlen(buf);
-            snprintf(buf + used, len - used, ",%s_%c", JOINTS[j], "xyz"[a]);
+            snprintf(buf + used, len - used, ",%s_%c", trace_joint_names[j], "xyz"[a]);
         }
     }
     const size_t used = strlen(buf);
@@ -137,7 +137,7 @@ int trace_parse(const char *name, const char *text, trace_t *out, char *err, siz
             for (unsigned a = 0; a < 3; a++) {
                 if (cell_value(cells[1 + 3 * j + a], &v) != 0) {
                     trace_free(out);
-                    return fail(err, err_len, name, line_no, "%s_%c is not a number", JOINTS[j], "xyz"[a]);
+                    return fail(err, err_len, name, line_no, "%s_%c is not a number", trace_joint_names[j], "xyz"[a]);
                 }
                 fr.p_W[j][a] = v;
                 finite = finite && isfinite(v);

@@ -1,5 +1,6 @@
 /*
- * trace_csv.h - reader of the project's human trace format (DESIGN section 8), host side.
+ * trace_csv.h - reader of the project's human trace format (docs/DESIGN.md §8), host side: the
+ * one reader of fwsim and hostsim.
  *
  * CSV with a header `t,HC_x,HC_y,HC_z,SC_x,...,SPINE_z,valid` (joints in the order HC SC HEAD LS
  * LE LW RS RE RW ABD SPINE), one row per skeleton frame: t [s], joint positions [m, world W],
@@ -19,6 +20,9 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* The joints' names in the header, in column order (HC SC HEAD LS LE LW RS RE RW ABD SPINE). */
+extern const char *const trace_joint_names[SAFETY_NUM_SKEL_JOINTS];
 
 typedef struct {
     double t;                                     /* [s] */
