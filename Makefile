@@ -74,6 +74,7 @@ PORT_HOST_SRCS := $(sort $(wildcard firmware/port/host/*.c))
 PORT_HOST_OBJS := $(patsubst %.c,$(BUILD)/host/obj/%.o,$(PORT_HOST_SRCS))
 PORT_CFLAGS    := -std=c11 -O2 -g -Wall -Wextra -Werror -Wshadow -ffp-contract=off -fno-math-errno \
                   $(FW_INC) -Ifirmware/port/host
+PORT_LIBS      := -lsodium   # sha256.c (libsodium's SHA-256)
 
 $(BUILD)/host/obj/firmware/port/host/%.o: firmware/port/host/%.c
 	@mkdir -p $(@D)
@@ -133,7 +134,7 @@ $(BUILD)/$(1)/tests/%: $(BUILD)/$(1)/obj/tests/%.o $$($(1)_SUP_OBJS) $(6) $(BUIL
 -include $$($(1)_FW_OBJS:.o=.d) $$($(1)_SUP_OBJS:.o=.d)
 endef
 
-$(eval $(call VARIANT,host,,,,$(TEST_C_SRCS),$(if $(PORT_HOST_SRCS),$(BUILD)/host/libfwport.a)))
+$(eval $(call VARIANT,host,,,$(PORT_LIBS),$(TEST_C_SRCS),$(if $(PORT_HOST_SRCS),$(BUILD)/host/libfwport.a)))
 $(eval $(call VARIANT,float,-DFW_REAL_FLOAT,-DFW_REAL_FLOAT,,$(FW_TEST_SRCS)))
 $(eval $(call VARIANT,asan,$(SAN_FLAGS),$(SAN_FLAGS),$(SAN_FLAGS),$(FW_TEST_SRCS)))
 
@@ -169,7 +170,7 @@ $(BUILD)/bin/fwsim: $(FWSIM_SRCS) $(wildcard tools/fwsim/*.h) $(BUILD)/host/libf
 	@mkdir -p $(@D)
 	@echo "  CC  [tool] $@"
 	$(Q)$(CC) $(TOOL_CFLAGS) -Ifirmware/port/host $(FWSIM_SRCS) $(BUILD)/host/libfwport.a $(BUILD)/host/libfw.a \
-	  $(CJSON_LIBS) -lm -o $@
+	  $(CJSON_LIBS) $(PORT_LIBS) -lm -o $@
 
 TOOLS := $(if $(FW_FULL),$(if $(FWCLI_SRCS),$(BUILD)/bin/fwcli) $(if $(FWSIM_SRCS),$(BUILD)/bin/fwsim)) \
          $(if $(URDFGEN_SRCS),$(BUILD)/bin/urdfgen)

@@ -25,15 +25,11 @@ Isometry3d at(const Vector3d &p)
     return T;
 }
 
-// A core of no volume (point, segment): the Minkowski difference of two such cores is flat.
-bool flat_core(const Convex &s)
-{
-    const fcl::NODE_TYPE t = s.core->getNodeType();
-    return t == fcl::GEOM_SPHERE || t == fcl::GEOM_CAPSULE;
-}
+bool is(const Convex &s, fcl::NODE_TYPE t) { return s.shape->getNodeType() == t; }
 
 // FCL's distance between g1 at T1 and g2 at T2; signed_distance: penetration as a negative
-// distance (GJK + EPA). Nearest points in W.
+// distance (GJK + EPA), else FCL's closed forms or GJK (-1 or <= 0 when they overlap).
+// Nearest points in W.
 double fcl_distance(const Convex::Geometry &g1, const Isometry3d &T1, const Convex::Geometry &g2, const Isometry3d &T2,
                     bool signed_distance, Vector3d *p1, Vector3d *p2)
 {
@@ -46,14 +42,26 @@ double fcl_distance(const Convex::Geometry &g1, const Isometry3d &T1, const Conv
     return result.min_distance;
 }
 
-// Both cores flat (points, segments) and touching: the cores' own penetration depth is 0
-// (their Minkowski difference has no interior), so the depth is exactly margin1 + margin2,
-// along any unit n normal to the cores' span, from the contact point c. (FCL's EPA is not
-// used here: on two concentric spheres it does not terminate.)
-ShapeDistance flat_cores_touching(const Convex &s1, const Convex &s2, const Vector3d &c1, const Vector3d &c2)
+// Case 2: two sphere-swept shapes (spheres, capsules) that overlap. Their cores' distance by
+// FCL's closed forms (point-point, point-segment, segment-segment); cores apart: d = d_core -
+// margin1 - margin2, witnesses moved from the core witnesses onto the surfaces. Cores touching:
+// their own depth is 0 (the Minkowski difference of points and segments has no interior), so
+// d = -(margin1 + margin2) along a normal of the cores' span from the contact point. (FCL's
+// EPA is not used: on two concentric spheres it does not terminate.)
+ShapeDistance flat_cores_overlapping(const Convex &s1, const Convex &s2)
 {
+    Vector3d c1, c2;
+    const double d_core = fcl_distance(s1.core, s1.T_W_S, s2.core, s2.T_W_S, false, &c1, &c2);
+    ShapeDistance r;
+    if (d_core > kCoreTouch) {
+        const Vector3d n = (c2 - c1).normalized(); // from core 1 toward core 2
+        r.distance = d_core - s1.margin - s2.margin;
+        r.p1 = c1 + s1.margin * n;
+        r.p2 = c2 - s2.margin * n;
+        return r;
+    }
     const auto axis = [](const Convex &s) { return Vector3d(s.T_W_S.linear().col(2)); };
-    const bool seg1 = s1.core->getNodeType() == fcl::GEOM_CAPSULE, seg2 = s2.core->getNodeType() == fcl::GEOM_CAPSULE;
+    const bool seg1 = is(s1, fcl::GEOM_CAPSULE), seg2 = is(s2, fcl::GEOM_CAPSULE);
     Vector3d c = 0.5 * (c1 + c2), n = Vector3d::UnitZ();
     if (!seg1) {
         c = s1.T_W_S.translation(); // a point core: the contact is the point itself
@@ -66,26 +74,24 @@ ShapeDistance flat_cores_touching(const Convex &s1, const Convex &s2, const Vect
     } else if (seg1 || seg2) {
         n = axis(seg1 ? s1 : s2).unitOrthogonal();
     }
-    ShapeDistance r;
     r.distance = -(s1.margin + s2.margin);
     r.p1 = c + s1.margin * n;
     r.p2 = c - s2.margin * n;
     return r;
 }
 
-// A sphere whose centre is in a cylinder (either order): FCL's closed form (collide with
-// contacts: depth = nearest face distance + radius, normal from shape 1 into shape 2, the
-// contact point midway between the deepest points).
+// Case 3: a sphere overlapping a cylinder (either order): FCL's closed form (collide with
+// contacts: depth = nearest face distance + radius when the centre is inside, radius -
+// distance otherwise; normal from shape 1 into shape 2, the contact point midway between the
+// deepest points).
 ShapeDistance sphere_in_cylinder(const Convex &s1, const Convex &s2)
 {
     const fcl::CollisionRequestd request(1u, true);
     fcl::CollisionResultd result;
     fcl::collide(s1.shape.get(), s1.T_W_S, s2.shape.get(), s2.T_W_S, request, result);
     ShapeDistance r;
-    if (result.numContacts() == 0u) { // not expected (the centre is within kCoreTouch): a bound
-        r.distance = -(s1.margin + s2.margin);
-        r.p1 = s1.center_W;
-        r.p2 = s2.center_W;
+    if (result.numContacts() == 0u) { // touching within rounding
+        r.p1 = r.p2 = 0.5 * (s1.center_W + s2.center_W);
         return r;
     }
     const fcl::Contactd &c = result.getContact(0);
@@ -95,27 +101,43 @@ ShapeDistance sphere_in_cylinder(const Convex &s1, const Convex &s2)
     return r;
 }
 
-// A segment core touching or inside a cylinder (either order). First against the cylinder
-// shrunk by kEpaTolerance (radius and each cap): apart from it, the segment is at most
-// sqrt(2) kEpaTolerance deep (the cylinder's support exceeds the shrunk one's by at most
-// that), so d = -margin within EPA's own accuracy and FCL's EPA is not asked about a
-// touching configuration (where it has failed its assertions, measured). Deeper: FCL's signed
-// distance of the full shapes (GJK + EPA).
-ShapeDistance segment_in_cylinder(const Convex &s1, const Convex &s2, const Vector3d &c1, const Vector3d &c2)
+// Case 4: a capsule overlapping a cylinder (either order). Its segment is handed to FCL as
+// a capsule of radius kEpaTolerance (FCL's GJK asserts on a segment of radius 0 touching a
+// cylinder, measured).
+//   a. The segment apart from the cylinder: d = d_core - margin (a shallow overlap).
+//   b. The segment missing the cylinder shrunk by 2 kEpaTolerance (radius and each cap): it
+//      is at most 2 sqrt(2) kEpaTolerance inside (the cylinder's support exceeds the shrunk
+//      one's by at most sqrt(2) 2 kEpaTolerance), d = -margin within that; this keeps
+//      touching configurations away from FCL's EPA, where it has failed assertions (measured).
+//   c. Deeper: FCL's signed distance of the full shapes (GJK + EPA).
+ShapeDistance capsule_in_cylinder(const Convex &s1, const Convex &s2)
 {
-    const bool cyl_first = s1.core->getNodeType() == fcl::GEOM_CYLINDER;
-    const Convex &cyl = cyl_first ? s1 : s2, &seg = cyl_first ? s2 : s1;
-    const auto &g = static_cast<const fcl::Cylinderd &>(*cyl.core);
-    const Convex::Geometry shrunk =
-        std::make_shared<const fcl::Cylinderd>(g.radius - kEpaTolerance, g.lz - 2.0 * kEpaTolerance);
-    Vector3d on_shrunk, on_seg;
+    const bool cyl_first = is(s1, fcl::GEOM_CYLINDER);
+    const Convex &cyl = cyl_first ? s1 : s2, &cap = cyl_first ? s2 : s1;
+    const auto &gc = static_cast<const fcl::Cylinderd &>(*cyl.shape);
+    const auto &gs = static_cast<const fcl::Capsuled &>(*cap.shape);
+    const Convex::Geometry thin = std::make_shared<const fcl::Capsuled>(kEpaTolerance, gs.lz);
+    const auto witnesses = [&](const Vector3d &p_cyl, const Vector3d &p_cap, ShapeDistance *r) {
+        r->p1 = cyl_first ? p_cyl : p_cap;
+        r->p2 = cyl_first ? p_cap : p_cyl;
+    };
+    Vector3d on_cyl, on_thin;
     ShapeDistance r;
-    if (fcl_distance(shrunk, cyl.T_W_S, seg.core, seg.T_W_S, false, &on_shrunk, &on_seg) > 0.0) {
-        const Vector3d n = (on_seg - on_shrunk).normalized(); // out of the cylinder
-        r.distance = -seg.margin;
-        const Vector3d p_cyl = on_seg, p_seg = on_seg - seg.margin * n;
-        r.p1 = cyl_first ? p_cyl : p_seg;
-        r.p2 = cyl_first ? p_seg : p_cyl;
+    const double d_thin = fcl_distance(cyl.shape, cyl.T_W_S, thin, cap.T_W_S, false, &on_cyl, &on_thin);
+    if (d_thin > 0.0) {
+        const Vector3d n = (on_thin - on_cyl).normalized(); // from the cylinder toward the segment
+        r.distance = d_thin + kEpaTolerance - cap.margin;
+        witnesses(on_cyl, on_thin + (kEpaTolerance - cap.margin) * n, &r);
+        return r;
+    }
+    const Convex::Geometry shrunk =
+        std::make_shared<const fcl::Cylinderd>(gc.radius - 2.0 * kEpaTolerance, gc.lz - 4.0 * kEpaTolerance);
+    Vector3d on_shrunk;
+    if (fcl_distance(shrunk, cyl.T_W_S, thin, cap.T_W_S, false, &on_shrunk, &on_thin) > 0.0) {
+        const Vector3d n = (on_thin - on_shrunk).normalized(); // out of the cylinder
+        const Vector3d p_cyl = on_shrunk + 2.0 * kEpaTolerance * n;
+        r.distance = -cap.margin;
+        witnesses(p_cyl, p_cyl - cap.margin * n, &r);
         return r;
     }
     r.used_epa = true;
@@ -123,9 +145,8 @@ ShapeDistance segment_in_cylinder(const Convex &s1, const Convex &s2, const Vect
         r.distance = std::min(fcl_distance(s1.shape, s1.T_W_S, s2.shape, s2.T_W_S, true, &r.p1, &r.p2), 0.0);
     } catch (const std::exception &) {
         r.epa_failed = true;
-        r.distance = -seg.margin;
-        r.p1 = c1;
-        r.p2 = c2;
+        r.distance = -cap.margin;
+        r.p1 = r.p2 = cap.center_W;
     }
     return r;
 }
@@ -173,23 +194,21 @@ Convex Convex::cylinder(const Isometry3d &T, double r, double length)
 
 ShapeDistance shape_distance(const Convex &s1, const Convex &s2)
 {
-    Vector3d c1, c2;
-    const double d_core = fcl_distance(s1.core, s1.T_W_S, s2.core, s2.T_W_S, false, &c1, &c2);
+    // Case 1: apart. FCL's closed forms (sphere-sphere, sphere-capsule, sphere-cylinder,
+    // capsule-capsule) or its GJK (capsule-cylinder) on the full shapes.
     ShapeDistance r;
-    if (d_core > kCoreTouch) {
-        const Vector3d n = (c2 - c1) / (c2 - c1).norm(); // unit, from core 1 toward core 2
-        r.distance = d_core - s1.margin - s2.margin;
-        r.p1 = c1 + s1.margin * n;
-        r.p2 = c2 - s2.margin * n;
+    const double d = fcl_distance(s1.shape, s1.T_W_S, s2.shape, s2.T_W_S, false, &r.p1, &r.p2);
+    if (d > 0.0) {
+        r.distance = d;
         return r;
     }
-    if (flat_core(s1) && flat_core(s2)) {
-        return flat_cores_touching(s1, s2, c1, c2);
+    if (!is(s1, fcl::GEOM_CYLINDER) && !is(s2, fcl::GEOM_CYLINDER)) {
+        return flat_cores_overlapping(s1, s2);
     }
-    if (s1.core->getNodeType() == fcl::GEOM_SPHERE || s2.core->getNodeType() == fcl::GEOM_SPHERE) {
+    if (is(s1, fcl::GEOM_SPHERE) || is(s2, fcl::GEOM_SPHERE)) {
         return sphere_in_cylinder(s1, s2);
     }
-    return segment_in_cylinder(s1, s2, c1, c2);
+    return capsule_in_cylinder(s1, s2);
 }
 
 void min_robot_human(const std::vector<std::vector<Convex>> &robot, const std::vector<Convex> &human, double none,

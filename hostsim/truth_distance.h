@@ -8,22 +8,19 @@
 // distance does not terminate when a sphere centre or a segment end lies on a box corner,
 // measured; the URDF loader refuses box collision geometry.)
 //
-// shape_distance(s1, s2):
-//   1. FCL's distance between the two cores (FCL's closed forms for sphere-sphere,
-//      sphere-capsule, sphere-cylinder and capsule-capsule, its GJK for cylinder-capsule,
-//      tolerance kGjkTolerance). Cores apart (> kCoreTouch): d = d_core - margin1 - margin2,
-//      witnesses moved onto the surfaces along the core witness line. Exact when the shapes
-//      are apart and also for overlaps shallower than the margins (the penetration depth of
-//      sphere-swept shapes is margin1 + margin2 - d_core).
-//   2. Cores touching, both flat (points, segments: their Minkowski difference has no
-//      interior, so the cores' own depth is 0): d = -(margin1 + margin2) exactly, along a
-//      normal of the cores' span. (FCL 0.7's EPA does not terminate on concentric spheres.)
-//   3. A sphere centre in a cylinder: FCL's closed form (collide with contacts), exact.
-//   4. A segment in a cylinder: if it misses the cylinder shrunk by kEpaTolerance, it is at
-//      most sqrt(2) kEpaTolerance deep and d = -margin; otherwise FCL's signed distance of
-//      the full shapes (GJK + EPA, tolerance kEpaTolerance), d = -depth within about
-//      kEpaTolerance, witnesses = FCL's nearest points. If FCL throws, d = -margin, which
-//      the true signed distance does not exceed; epa_failed is set.
+// shape_distance(s1, s2), every case FCL's:
+//   1. Apart: FCL's distance of the full shapes (its closed forms for sphere-sphere,
+//      sphere-capsule, sphere-cylinder and capsule-capsule, exact; its GJK for
+//      capsule-cylinder, tolerance kGjkTolerance) and its nearest points.
+//   2. Two sphere-swept shapes overlapping: their cores' distance (FCL's closed forms), d =
+//      d_core - margin1 - margin2, exact; cores touching: d = -(margin1 + margin2) exactly
+//      (the Minkowski difference of points and segments has no interior), along a normal of
+//      the cores' span. (FCL's EPA does not terminate on two concentric spheres.)
+//   3. A sphere overlapping a cylinder: FCL's closed form (collide with contacts), exact.
+//   4. A capsule overlapping a cylinder: segment apart -> d = d_core - margin; segment within
+//      about 3 kEpaTolerance inside -> d = -margin; deeper -> FCL's signed distance (GJK +
+//      EPA, tolerance kEpaTolerance), within about kEpaTolerance. If FCL throws, d = -margin,
+//      which the true signed distance does not exceed; epa_failed is set.
 // min_robot_human(): every (robot shape, human part) pair, culled by bounding spheres
 // against the running per-link minimum, so the result equals the brute-force minimum.
 #ifndef HOSTSIM_TRUTH_DISTANCE_H
@@ -39,13 +36,14 @@ template <typename S> class CollisionGeometry;
 
 namespace hostsim {
 
-// [m] core separation at or below which the cores are taken as intersecting.
+// [m] core separation at or below which two sphere-swept cores are taken as touching.
 constexpr double kCoreTouch = 1e-9;
-// [m] FCL's GJK tolerance for the distance of separated cores.
+// [m] FCL's GJK tolerance for the distance of separated shapes.
 constexpr double kGjkTolerance = 1e-12;
-// [m] FCL's GJK/EPA tolerance for a segment in a cylinder. FCL 0.7's EPA asserts (aborts) on
-// curved shapes at tighter tolerances (seeded random pairs of spheres, capsules, cylinders
-// and boxes: 1e-7: 6 of 50 batches of 200 aborted; 1e-6: none of 500).
+// [m] FCL's GJK/EPA tolerance for a segment deep in a cylinder, and the radius its segment is
+// given. FCL 0.7's EPA asserts (aborts) on curved shapes at tighter tolerances (seeded random
+// pairs of spheres, capsules, cylinders and boxes: 1e-7: 6 of 50 batches of 200 aborted;
+// 1e-6: none of 500).
 constexpr double kEpaTolerance = 1e-6;
 
 struct Convex {

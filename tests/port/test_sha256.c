@@ -1,4 +1,5 @@
-/* tests/port/test_sha256.c - SHA-256 against the FIPS 180-4 / NIST example digests. */
+/* tests/port/test_sha256.c - the SHA-256 wrapper (firmware/port/host/sha256.c on libsodium)
+ * against the FIPS 180-4 / NIST example digests, fed whole, in pieces and byte by byte. */
 #include <string.h>
 
 #include "sha256.h"
@@ -28,8 +29,27 @@ static void test_known_digests(void **state)
     assert_string_equal(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
+/* The two-block NIST message in pieces across the 64-byte block boundary, with empty updates. */
+static void test_pieces_give_the_digest_of_the_whole(void **state)
+{
+    (void)state;
+    const char *msg = "abcdefghbcdefghicdefghijdefghijkefghijklfghijklmghijklmnhijklmnoijklmnopjklmnopqklmnopqrlmnopqrsmnopqrstnopqrstu";
+    const size_t n = strlen(msg), cuts[] = {0, 1, 63, 64, 65, 100, n};
+    char hex[65];
+    for (size_t c = 0; c < sizeof cuts / sizeof cuts[0]; c++) {
+        sha256_t s;
+        sha256_init(&s);
+        sha256_update(&s, msg, cuts[c]);
+        sha256_update(&s, NULL, 0);
+        sha256_update(&s, msg + cuts[c], n - cuts[c]);
+        sha256_hex(&s, hex);
+        assert_string_equal(hex, "cf5b16a778af8380036ce59e7b0492370b249b11e8f07a51afac45037afee9d1");
+    }
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_known_digests)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_known_digests),
+                                       cmocka_unit_test(test_pieces_give_the_digest_of_the_whole)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

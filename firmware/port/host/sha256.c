@@ -1,95 +1,19 @@
-/* sha256.c - SHA-256 as specified in FIPS 180-4 (see sha256.h). */
+/* sha256.c - SHA-256 through libsodium (see sha256.h). libsodium's SHA-256 needs no
+ * sodium_init(): that sets up the random generator and CPU dispatch, which it does not use. */
 #include "sha256.h"
 
-#include <stdio.h>
-#include <string.h>
+#include <sodium/utils.h>
 
-static const uint32_t K[64] = {
-    0x428a2f98u, 0x71374491u, 0xb5c0fbcfu, 0xe9b5dba5u, 0x3956c25bu, 0x59f111f1u, 0x923f82a4u, 0xab1c5ed5u,
-    0xd807aa98u, 0x12835b01u, 0x243185beu, 0x550c7dc3u, 0x72be5d74u, 0x80deb1feu, 0x9bdc06a7u, 0xc19bf174u,
-    0xe49b69c1u, 0xefbe4786u, 0x0fc19dc6u, 0x240ca1ccu, 0x2de92c6fu, 0x4a7484aau, 0x5cb0a9dcu, 0x76f988dau,
-    0x983e5152u, 0xa831c66du, 0xb00327c8u, 0xbf597fc7u, 0xc6e00bf3u, 0xd5a79147u, 0x06ca6351u, 0x14292967u,
-    0x27b70a85u, 0x2e1b2138u, 0x4d2c6dfcu, 0x53380d13u, 0x650a7354u, 0x766a0abbu, 0x81c2c92eu, 0x92722c85u,
-    0xa2bfe8a1u, 0xa81a664bu, 0xc24b8b70u, 0xc76c51a3u, 0xd192e819u, 0xd6990624u, 0xf40e3585u, 0x106aa070u,
-    0x19a4c116u, 0x1e376c08u, 0x2748774cu, 0x34b0bcb5u, 0x391c0cb3u, 0x4ed8aa4au, 0x5b9cca4fu, 0x682e6ff3u,
-    0x748f82eeu, 0x78a5636fu, 0x84c87814u, 0x8cc70208u, 0x90befffau, 0xa4506cebu, 0xbef9a3f7u, 0xc67178f2u};
-
-static uint32_t rotr(uint32_t x, unsigned n) { return (x >> n) | (x << (32u - n)); }
-
-static void block(sha256_t *s, const uint8_t *p)
-{
-    uint32_t w[64];
-    for (unsigned i = 0; i < 16; i++) {
-        w[i] = ((uint32_t)p[4 * i] << 24) | ((uint32_t)p[4 * i + 1] << 16) | ((uint32_t)p[4 * i + 2] << 8) |
-               (uint32_t)p[4 * i + 3];
-    }
-    for (unsigned i = 16; i < 64; i++) {
-        const uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
-        const uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
-        w[i] = w[i - 16] + s0 + w[i - 7] + s1;
-    }
-    uint32_t a = s->h[0], b = s->h[1], c = s->h[2], d = s->h[3];
-    uint32_t e = s->h[4], f = s->h[5], g = s->h[6], h = s->h[7];
-    for (unsigned i = 0; i < 64; i++) {
-        const uint32_t S1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
-        const uint32_t ch = (e & f) ^ (~e & g);
-        const uint32_t t1 = h + S1 + ch + K[i] + w[i];
-        const uint32_t S0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
-        const uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
-        const uint32_t t2 = S0 + maj;
-        h = g;
-        g = f;
-        f = e;
-        e = d + t1;
-        d = c;
-        c = b;
-        b = a;
-        a = t1 + t2;
-    }
-    s->h[0] += a; s->h[1] += b; s->h[2] += c; s->h[3] += d;
-    s->h[4] += e; s->h[5] += f; s->h[6] += g; s->h[7] += h;
-}
-
-void sha256_init(sha256_t *s)
-{
-    static const uint32_t H0[8] = {0x6a09e667u, 0xbb67ae85u, 0x3c6ef372u, 0xa54ff53au,
-                                   0x510e527fu, 0x9b05688cu, 0x1f83d9abu, 0x5be0cd19u};
-    memcpy(s->h, H0, sizeof H0);
-    s->bytes = 0;
-    s->fill = 0;
-}
+void sha256_init(sha256_t *s) { (void)crypto_hash_sha256_init(&s->st); }
 
 void sha256_update(sha256_t *s, const void *data, size_t len)
 {
-    const uint8_t *p = data;
-    s->bytes += len;
-    while (len > 0) {
-        const size_t take = (64 - s->fill < len) ? 64 - s->fill : len;
-        memcpy(s->buf + s->fill, p, take);
-        s->fill += take;
-        p += take;
-        len -= take;
-        if (s->fill == 64) {
-            block(s, s->buf);
-            s->fill = 0;
-        }
-    }
+    (void)crypto_hash_sha256_update(&s->st, (const unsigned char *)data, (unsigned long long)len);
 }
 
 void sha256_hex(sha256_t *s, char hex[65])
 {
-    const uint64_t bits = s->bytes * 8u;
-    const uint8_t one = 0x80, zero = 0x00;
-    sha256_update(s, &one, 1);
-    while (s->fill != 56) {
-        sha256_update(s, &zero, 1);
-    }
-    uint8_t len_be[8];
-    for (unsigned i = 0; i < 8; i++) {
-        len_be[i] = (uint8_t)(bits >> (56 - 8 * i));
-    }
-    sha256_update(s, len_be, 8);
-    for (unsigned i = 0; i < 8; i++) {
-        snprintf(hex + 8 * i, 9, "%08x", (unsigned)s->h[i]);
-    }
+    unsigned char digest[crypto_hash_sha256_BYTES];
+    (void)crypto_hash_sha256_final(&s->st, digest);
+    (void)sodium_bin2hex(hex, 65, digest, sizeof digest);
 }

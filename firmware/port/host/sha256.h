@@ -1,19 +1,18 @@
-/* sha256.h - SHA-256 (FIPS 180-4) for run hashes and manifests (host side). */
+/* sha256.h - SHA-256 (FIPS 180-4) for run hashes and manifests (host side): a thin wrapper of
+ * libsodium's crypto_hash_sha256 (the library the port already uses for the inputs' HMAC). */
 #ifndef SHA256_H
 #define SHA256_H
 
 #include <stddef.h>
-#include <stdint.h>
+
+#include <sodium/crypto_hash_sha256.h>
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 typedef struct {
-    uint32_t h[8];
-    uint64_t bytes;  /* message length so far */
-    uint8_t buf[64]; /* pending block */
-    size_t fill;     /* bytes in buf */
+    crypto_hash_sha256_state st; /* libsodium's streaming state (caller-owned, no heap) */
 } sha256_t;
 
 void sha256_init(sha256_t *s);
