@@ -1,9 +1,12 @@
-// hostsim/options.cpp - command-line parsing (see options.h).
+// hostsim/options.cpp - command-line parsing with getopt_long (see options.h).
 #include "options.h"
+
+#include <getopt.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 namespace hostsim {
@@ -38,6 +41,7 @@ void print_usage(FILE *f)
                  "  --start-timeout S     lockstep: wall time to wait for the first command (default 10)\n"
                  "  --lcm-url URL         LCM provider, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's)\n"
                  "  --help                this text\n"
+                 "A value follows its option or an '=' (--period=0.002); options are spelled out in full.\n"
                  "Exit status: 0 done (duration reached or signal), 1 runtime error (e.g. lockstep timeout),\n"
                  "2 bad option or input file.\n");
 }
@@ -107,104 +111,150 @@ bool parse_q0(const std::string &val, JointArray *q, std::string *err)
     return true;
 }
 
+// One option with its value (the option's full name `a`, e.g. "--period").
+bool apply(const std::string &a, const std::string &v, Options *o, std::string *err)
+{
+    bool ok = true;
+    double x = 0.0;
+    if (a == "--urdf") {
+        o->urdf = v;
+    } else if (a == "--trace") {
+        o->trace = v;
+    } else if (a == "--cell") {
+        o->cell = v;
+    } else if (a == "--lcm-url") {
+        o->lcm_url = v;
+    } else if (a == "--phase-offset") {
+        ok = number(a, v, -1e6, false, 1e6, false, &o->phase_offset, err);
+    } else if (a == "--duration") {
+        ok = number(a, v, 0.0, false, 1e6, false, &o->duration, err);
+    } else if (a == "--period") {
+        ok = number(a, v, 0.0, true, 0.1, false, &o->period, err);
+        const double us = o->period * 1e6;
+        if (ok && std::fabs(us - std::round(us)) > 1e-6) {
+            *err = "--period: must be a whole number of microseconds, got '" + v + "'";
+            ok = false;
+        }
+    } else if (a == "--skeleton-rate") {
+        ok = number(a, v, 0.0, true, 1000.0, false, &o->skeleton_rate, err);
+    } else if (a == "--jitter") {
+        ok = number(a, v, 0.0, false, 1.0, true, &o->jitter, err);
+    } else if (a == "--dropout") {
+        ok = number(a, v, 0.0, false, 1.0, false, &o->dropout, err);
+    } else if (a == "--timeout") {
+        ok = number(a, v, 0.0, true, 3600.0, false, &o->timeout, err);
+    } else if (a == "--start-timeout") {
+        ok = number(a, v, 0.0, true, 3600.0, false, &o->start_timeout, err);
+    } else if (a == "--source-id") {
+        ok = number(a, v, 0.0, false, 2147483647.0, false, &x, err) && (x == std::floor(x));
+        if (!ok && err->empty()) {
+            *err = "--source-id: expected a non-negative integer, got '" + v + "'";
+        }
+        o->source_id = static_cast<int32_t>(x);
+    } else if (a == "--cell-id") {
+        ok = number(a, v, 0.0, false, 2147483647.0, false, &x, err) && (x == std::floor(x));
+        if (!ok && err->empty()) {
+            *err = "--cell-id: expected a non-negative integer, got '" + v + "'";
+        }
+        o->cell_id = static_cast<int32_t>(x);
+    } else if (a == "--key") {
+        o->key_file = v;
+    } else if (a == "--seed") {
+        ok = to_u64(v, &o->seed);
+        if (!ok) {
+            *err = "--seed: expected a non-negative integer, got '" + v + "'";
+        }
+    } else if (a == "--q0") {
+        ok = parse_q0(v, &o->q0, err);
+        o->have_q0 = ok;
+    } else if (a == "--control-mode") {
+        if (v == "position" || v == "velocity") {
+            o->mode = (v == "position") ? ControlMode::kPosition : ControlMode::kVelocity;
+        } else {
+            *err = "--control-mode: expected 'position' or 'velocity', got '" + v + "'";
+            ok = false;
+        }
+    }
+    return ok;
+}
+
+// The long options: flags first, then those with a value (getopt_long's val = index + kFirst).
+constexpr int kFirst = 256;
+const struct option kOptions[] = {
+    {"help", no_argument, nullptr, kFirst + 0},        {"lockstep", no_argument, nullptr, kFirst + 1},
+    {"free-run", no_argument, nullptr, kFirst + 2},    {"urdf", required_argument, nullptr, kFirst + 3},
+    {"trace", required_argument, nullptr, kFirst + 4}, {"cell", required_argument, nullptr, kFirst + 5},
+    {"phase-offset", required_argument, nullptr, kFirst + 6},
+    {"duration", required_argument, nullptr, kFirst + 7},
+    {"period", required_argument, nullptr, kFirst + 8},
+    {"skeleton-rate", required_argument, nullptr, kFirst + 9},
+    {"jitter", required_argument, nullptr, kFirst + 10},
+    {"dropout", required_argument, nullptr, kFirst + 11},
+    {"seed", required_argument, nullptr, kFirst + 12},
+    {"q0", required_argument, nullptr, kFirst + 13},
+    {"control-mode", required_argument, nullptr, kFirst + 14},
+    {"timeout", required_argument, nullptr, kFirst + 15},
+    {"start-timeout", required_argument, nullptr, kFirst + 16},
+    {"lcm-url", required_argument, nullptr, kFirst + 17},
+    {"source-id", required_argument, nullptr, kFirst + 18},
+    {"cell-id", required_argument, nullptr, kFirst + 19},
+    {"key", required_argument, nullptr, kFirst + 20},
+    {nullptr, 0, nullptr, 0},
+};
+
+// getopt_long also takes an unambiguous prefix ("--dur"); hostsim takes only full names.
+bool spelled_out(const char *typed, const char *name)
+{
+    const size_t n = std::strlen(name);
+    return std::strncmp(typed, "--", 2) == 0 && std::strncmp(typed + 2, name, n) == 0 &&
+           (typed[2 + n] == '\0' || typed[2 + n] == '=');
+}
+
 } // namespace
 
 bool parse_options(int argc, char **argv, Options *o, std::string *err)
 {
     *o = Options();
     err->clear();
-    for (int i = 1; i < argc; i++) {
-        const std::string a = argv[i];
-        if (a == "--help" || a == "-h") {
+    optind = 0; // glibc: start afresh (parse_options may run more than once in a process)
+    opterr = 0; // the messages are ours
+    for (;;) {
+        const int at = (optind == 0) ? 1 : optind; // the argument being parsed
+        int index = -1;
+        const int c = getopt_long(argc, argv, "+:h", kOptions, &index); // +: no permutation
+        if (c == -1) {
+            break;
+        }
+        const std::string typed = (at < argc) ? argv[at] : "";
+        if (c == '?') {
+            *err = "unknown option '" + typed + "' (see --help)";
+            return false;
+        }
+        if (c == ':') {
+            *err = typed + ": missing value";
+            return false;
+        }
+        if (c == 'h') {
             o->help = true;
             continue;
         }
-        if (a == "--lockstep" || a == "--free-run") {
-            o->lockstep = (a == "--lockstep");
-            continue;
-        }
-        static const char *const with_value[] = {
-            "--urdf", "--trace", "--cell", "--phase-offset", "--duration", "--period", "--skeleton-rate",
-            "--jitter", "--dropout", "--seed", "--q0", "--control-mode", "--timeout", "--start-timeout",
-            "--lcm-url", "--source-id", "--cell-id", "--key",
-        };
-        bool known = false;
-        for (const char *k : with_value) {
-            known = known || (a == k);
-        }
-        if (!known) {
-            *err = "unknown option '" + a + "' (see --help)";
+        const struct option &opt = kOptions[c - kFirst];
+        if (!spelled_out(typed.c_str(), opt.name)) {
+            *err = "unknown option '" + typed + "' (options are spelled out in full; see --help)";
             return false;
         }
-        if (i + 1 >= argc) {
-            *err = a + ": missing value";
+        const std::string name = std::string("--") + opt.name;
+        if (c == kFirst + 0) {
+            o->help = true;
+        } else if (c == kFirst + 1 || c == kFirst + 2) {
+            o->lockstep = (c == kFirst + 1);
+        } else if (!apply(name, optarg, o, err)) {
             return false;
         }
-        const std::string v = argv[++i];
-        bool ok = true;
-        double x = 0.0;
-        if (a == "--urdf") {
-            o->urdf = v;
-        } else if (a == "--trace") {
-            o->trace = v;
-        } else if (a == "--cell") {
-            o->cell = v;
-        } else if (a == "--lcm-url") {
-            o->lcm_url = v;
-        } else if (a == "--phase-offset") {
-            ok = number(a, v, -1e6, false, 1e6, false, &o->phase_offset, err);
-        } else if (a == "--duration") {
-            ok = number(a, v, 0.0, false, 1e6, false, &o->duration, err);
-        } else if (a == "--period") {
-            ok = number(a, v, 0.0, true, 0.1, false, &o->period, err);
-            const double us = o->period * 1e6;
-            if (ok && std::fabs(us - std::round(us)) > 1e-6) {
-                *err = "--period: must be a whole number of microseconds, got '" + v + "'";
-                ok = false;
-            }
-        } else if (a == "--skeleton-rate") {
-            ok = number(a, v, 0.0, true, 1000.0, false, &o->skeleton_rate, err);
-        } else if (a == "--jitter") {
-            ok = number(a, v, 0.0, false, 1.0, true, &o->jitter, err);
-        } else if (a == "--dropout") {
-            ok = number(a, v, 0.0, false, 1.0, false, &o->dropout, err);
-        } else if (a == "--timeout") {
-            ok = number(a, v, 0.0, true, 3600.0, false, &o->timeout, err);
-        } else if (a == "--start-timeout") {
-            ok = number(a, v, 0.0, true, 3600.0, false, &o->start_timeout, err);
-        } else if (a == "--source-id") {
-            ok = number(a, v, 0.0, false, 2147483647.0, false, &x, err) && (x == std::floor(x));
-            if (!ok && err->empty()) {
-                *err = "--source-id: expected a non-negative integer, got '" + v + "'";
-            }
-            o->source_id = static_cast<int32_t>(x);
-        } else if (a == "--cell-id") {
-            ok = number(a, v, 0.0, false, 2147483647.0, false, &x, err) && (x == std::floor(x));
-            if (!ok && err->empty()) {
-                *err = "--cell-id: expected a non-negative integer, got '" + v + "'";
-            }
-            o->cell_id = static_cast<int32_t>(x);
-        } else if (a == "--key") {
-            o->key_file = v;
-        } else if (a == "--seed") {
-            ok = to_u64(v, &o->seed);
-            if (!ok) {
-                *err = "--seed: expected a non-negative integer, got '" + v + "'";
-            }
-        } else if (a == "--q0") {
-            ok = parse_q0(v, &o->q0, err);
-            o->have_q0 = ok;
-        } else if (a == "--control-mode") {
-            if (v == "position" || v == "velocity") {
-                o->mode = (v == "position") ? ControlMode::kPosition : ControlMode::kVelocity;
-            } else {
-                *err = "--control-mode: expected 'position' or 'velocity', got '" + v + "'";
-                ok = false;
-            }
-        }
-        if (!ok) {
-            return false;
-        }
+    }
+    if (optind < argc) {
+        *err = "unexpected argument '" + std::string(argv[optind]) + "' (see --help)";
+        return false;
     }
     return true;
 }

@@ -118,6 +118,12 @@ static void test_bad_options_are_refused_naming_the_option(void **state)
     expect_run(no_value, 2, "--trace: missing value");
     const char *nan_value[] = {"--jitter", "nan", NULL};
     expect_run(nan_value, 2, "--jitter: expected a number");
+    const char *with_equals[] = {"--period=abc", NULL}; /* getopt_long's --name=value form */
+    expect_run(with_equals, 2, "--period: expected a number in (0, 0.1], got 'abc'");
+    const char *abbreviated[] = {"--dur", "1", NULL}; /* getopt_long would take the prefix */
+    expect_run(abbreviated, 2, "unknown option '--dur' (options are spelled out in full");
+    const char *positional[] = {"data/panda.urdf", NULL};
+    expect_run(positional, 2, "unexpected argument 'data/panda.urdf'");
 }
 
 static void test_lockstep_without_a_controller_exits_with_an_error_instead_of_hanging(void **state)

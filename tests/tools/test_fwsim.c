@@ -178,6 +178,12 @@ static void test_bad_inputs_exit_2_with_a_message(void **state)
     assert_int_equal(run("--scenario data/scenarios/s3.ini --period -1"), 2);
     assert_int_equal(run("--scenario data/scenarios/s4.ini --trace /nonexistent.csv"), 2);
     assert_int_equal(run("--bogus"), 2);
+    assert_int_equal(system("grep -q 'fwsim: unknown option \"--bogus\"' /tmp/fwsim_test.out"), 0);
+    assert_int_equal(run("--scen data/scenarios/s3.ini"), 2); /* getopt_long would take the prefix */
+    assert_int_equal(system("grep -q 'spelled out in full' /tmp/fwsim_test.out"), 0);
+    assert_int_equal(run("--scenario=data/scenarios/s3.ini --duration=-1"), 2);
+    assert_int_equal(system("grep -q 'duration must be a positive number' /tmp/fwsim_test.out"), 0);
+    assert_int_equal(run("--scenario data/scenarios/s3.ini extra"), 2);
     assert_int_equal(run("--help"), 0);
 }
 

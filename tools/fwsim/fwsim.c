@@ -5,12 +5,15 @@
  *   fwsim --scenario FILE [--trace FILE] [--period 0.001] [--duration S] [--summary-json OUT]
  *         [--telemetry-csv OUT] [--ablate posture-only] [--ssm continuous|stop_only] [--quiet]
  *
+ * Options by getopt_long: a value follows its option or an '='; names spelled out in full.
+ *
  * The same controller objects as the target (build/host/libfw.a), a virtual cycle counter
  * (tools/fwsim/hal_virtual.c) so the run is bit-reproducible, the person from the scenario's
  * trace file or its synthetic generator. Exit status: 0 run finished (completed or not: see the
  * summary), 2 usage or input error.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,63 +44,124 @@ static void usage(FILE *f)
                "writes the per-tick telemetry CSV and the run summary JSON.\n");
 }
 
+/* A positive number for --period / --duration. */
+static int positive(const char *name, const char *v, double *out)
+{
+    char *end = NULL;
+    const double x = strtod(v, &end);
+    if (end == v || *end != '\0' || !(x > 0.0)) {
+        fprintf(stderr, "fwsim: --%s must be a positive number, not \"%s\"\n", name, v);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+/* getopt_long also takes an unambiguous prefix ("--dur"); fwsim takes only full names. */
+static int spelled_out(const char *typed, const char *name)
+{
+    const size_t n = strlen(name);
+    return strncmp(typed, "--", 2) == 0 && strncmp(typed + 2, name, n) == 0 && (typed[2 + n] == '\0' || typed[2 + n] == '=');
+}
+
+enum {
+    OPT_HELP = 256, OPT_QUIET, OPT_SCENARIO, OPT_TRACE, OPT_SUMMARY, OPT_CSV, OPT_PERIOD, OPT_DURATION, OPT_ABLATE, OPT_SSM
+};
+
 static int parse_args(int argc, char **argv, options_t *o)
 {
+    static const struct option longopts[] = {
+        {"help", no_argument, NULL, OPT_HELP},
+        {"quiet", no_argument, NULL, OPT_QUIET},
+        {"scenario", required_argument, NULL, OPT_SCENARIO},
+        {"trace", required_argument, NULL, OPT_TRACE},
+        {"summary-json", required_argument, NULL, OPT_SUMMARY},
+        {"telemetry-csv", required_argument, NULL, OPT_CSV},
+        {"period", required_argument, NULL, OPT_PERIOD},
+        {"duration", required_argument, NULL, OPT_DURATION},
+        {"ablate", required_argument, NULL, OPT_ABLATE},
+        {"ssm", required_argument, NULL, OPT_SSM},
+        {NULL, 0, NULL, 0},
+    };
     memset(o, 0, sizeof *o);
     o->ssm = -1;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            usage(stdout);
-            exit(0);
-        } else if (strcmp(a, "--quiet") == 0) {
-            o->quiet = 1;
-        } else if (v == NULL) {
-            fprintf(stderr, "fwsim: %s needs a value\n", a);
-            return -1;
-        } else if (strcmp(a, "--scenario") == 0) {
-            o->scenario = v;
-            i++;
-        } else if (strcmp(a, "--trace") == 0) {
-            o->trace = v;
-            i++;
-        } else if (strcmp(a, "--summary-json") == 0) {
-            o->summary = v;
-            i++;
-        } else if (strcmp(a, "--telemetry-csv") == 0) {
-            o->csv = v;
-            i++;
-        } else if (strcmp(a, "--period") == 0 || strcmp(a, "--duration") == 0) {
-            char *end = NULL;
-            const double x = strtod(v, &end);
-            if (end == v || *end != '\0' || !(x > 0.0)) {
-                fprintf(stderr, "fwsim: %s must be a positive number, not \"%s\"\n", a, v);
-                return -1;
-            }
-            *(strcmp(a, "--period") == 0 ? &o->period : &o->duration) = x;
-            i++;
-        } else if (strcmp(a, "--ssm") == 0) {
-            if (strcmp(v, "continuous") == 0) {
-                o->ssm = (int)SAFETY_SSM_CONTINUOUS;
-            } else if (strcmp(v, "stop_only") == 0) {
-                o->ssm = (int)SAFETY_SSM_STOP_ONLY;
-            } else {
-                fprintf(stderr, "fwsim: --ssm is continuous or stop_only, not \"%s\"\n", v);
-                return -1;
-            }
-            i++;
-        } else if (strcmp(a, "--ablate") == 0) {
-            if (strcmp(v, "posture-only") != 0) {
-                fprintf(stderr, "fwsim: --ablate knows only \"posture-only\", not \"%s\"\n", v);
-                return -1;
-            }
-            o->ablate_posture_only = 1;
-            i++;
-        } else {
-            fprintf(stderr, "fwsim: unknown option \"%s\"\n", a);
+    optind = 0; /* glibc: start afresh */
+    opterr = 0; /* the messages are ours */
+    for (;;) {
+        const int at = (optind == 0) ? 1 : optind; /* the argument being parsed */
+        int index = -1;
+        const int c = getopt_long(argc, argv, "+:h", longopts, &index); /* +: no permutation */
+        const char *typed = (at < argc) ? argv[at] : "";
+        if (c == -1) {
+            break;
+        }
+        if (c == '?') {
+            fprintf(stderr, "fwsim: unknown option \"%s\"\n", typed);
             return -1;
         }
+        if (c >= OPT_HELP && !spelled_out(typed, longopts[c - OPT_HELP].name)) {
+            fprintf(stderr, "fwsim: unknown option \"%s\" (options are spelled out in full)\n", typed);
+            return -1;
+        }
+        if (c == ':') {
+            fprintf(stderr, "fwsim: %s needs a value\n", typed);
+            return -1;
+        }
+        int rc = 0;
+        switch (c) {
+        case 'h':
+        case OPT_HELP:
+            usage(stdout);
+            exit(0);
+        case OPT_QUIET:
+            o->quiet = 1;
+            break;
+        case OPT_SCENARIO:
+            o->scenario = optarg;
+            break;
+        case OPT_TRACE:
+            o->trace = optarg;
+            break;
+        case OPT_SUMMARY:
+            o->summary = optarg;
+            break;
+        case OPT_CSV:
+            o->csv = optarg;
+            break;
+        case OPT_PERIOD:
+            rc = positive("period", optarg, &o->period);
+            break;
+        case OPT_DURATION:
+            rc = positive("duration", optarg, &o->duration);
+            break;
+        case OPT_ABLATE:
+            if (strcmp(optarg, "posture-only") != 0) {
+                fprintf(stderr, "fwsim: --ablate knows only \"posture-only\", not \"%s\"\n", optarg);
+                rc = -1;
+            }
+            o->ablate_posture_only = 1;
+            break;
+        case OPT_SSM:
+            if (strcmp(optarg, "continuous") == 0) {
+                o->ssm = (int)SAFETY_SSM_CONTINUOUS;
+            } else if (strcmp(optarg, "stop_only") == 0) {
+                o->ssm = (int)SAFETY_SSM_STOP_ONLY;
+            } else {
+                fprintf(stderr, "fwsim: --ssm is continuous or stop_only, not \"%s\"\n", optarg);
+                rc = -1;
+            }
+            break;
+        default:
+            rc = -1;
+            break;
+        }
+        if (rc != 0) {
+            return -1;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "fwsim: unexpected argument \"%s\"\n", argv[optind]);
+        return -1;
     }
     if (o->scenario == NULL) {
         fprintf(stderr, "fwsim: --scenario FILE is required\n");
