@@ -27,14 +27,15 @@ Isometry3d at(const Vector3d &p)
 
 bool is(const Convex &s, fcl::NODE_TYPE t) { return s.shape->getNodeType() == t; }
 
-// FCL's distance between g1 at T1 and g2 at T2; signed_distance: penetration as a negative
-// distance (GJK + EPA), else FCL's closed forms or GJK (-1 or <= 0 when they overlap).
-// Nearest points in W.
+// FCL's distance between g1 at T1 and g2 at T2, nearest points in W. signed_distance:
+// penetration as a negative distance (FCL's libccd-based GJK + EPA, the only solver with
+// it); else FCL's closed forms or its own GJK (GST_INDEP: the libccd-based one fails its
+// assertions on a capsule exactly touching a cylinder, measured), <= 0 when they overlap.
 double fcl_distance(const Convex::Geometry &g1, const Isometry3d &T1, const Convex::Geometry &g2, const Isometry3d &T2,
                     bool signed_distance, Vector3d *p1, Vector3d *p2)
 {
     const double tolerance = signed_distance ? kEpaTolerance : kGjkTolerance;
-    const fcl::DistanceRequestd request(true, signed_distance, 0.0, 0.0, tolerance, fcl::GST_LIBCCD);
+    const fcl::DistanceRequestd request(true, signed_distance, 0.0, 0.0, tolerance, signed_distance ? fcl::GST_LIBCCD : fcl::GST_INDEP);
     fcl::DistanceResultd result;
     fcl::distance(g1.get(), T1, g2.get(), T2, request, result);
     *p1 = result.nearest_points[0];

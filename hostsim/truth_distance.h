@@ -10,8 +10,8 @@
 //
 // shape_distance(s1, s2), every case FCL's:
 //   1. Apart: FCL's distance of the full shapes (its closed forms for sphere-sphere,
-//      sphere-capsule, sphere-cylinder and capsule-capsule, exact; its GJK for
-//      capsule-cylinder, tolerance kGjkTolerance) and its nearest points.
+//      sphere-capsule, sphere-cylinder and capsule-capsule, exact; its own GJK (GST_INDEP)
+//      for capsule-cylinder, tolerance kGjkTolerance) and its nearest points.
 //   2. Two sphere-swept shapes overlapping: their cores' distance (FCL's closed forms), d =
 //      d_core - margin1 - margin2, exact; cores touching: d = -(margin1 + margin2) exactly
 //      (the Minkowski difference of points and segments has no interior), along a normal of

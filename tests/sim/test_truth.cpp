@@ -138,7 +138,7 @@ void test_deep_penetration_into_a_cylinder_gives_the_depth(void **)
     assert_close(shape_distance(through, cyl).distance, -0.2, kEpaTolerance);
     // A capsule whose axis only touches the cylinder (an end on the barrel, on the rim, along
     // the cap): the depth is its radius, without EPA (where FCL's EPA has failed assertions);
-    // FCL's GJK converges to about 4e-7 m at a touching rim.
+    // FCL's GJK converges only to within about kEpaTolerance at a touching rim.
     const Convex touching[] = {Convex::capsule(Vector3d(0.2, 0, 0), Vector3d(0.5, 0.3, 0.15), 0.05),
                                Convex::capsule(Vector3d(0.4, 0, 0.8), Vector3d(0, 0.2, 0.5), 0.04),
                                Convex::capsule(Vector3d(-0.1, 0, 0.5), Vector3d(0.1, 0, 0.5), 0.03)};
