@@ -128,7 +128,7 @@ bool read_cell(const cJSON *root, CellConfig *c, std::string *err)
     }
     const cJSON *side = cJSON_GetObjectItemCaseSensitive(root, "person_side");
     if (!cJSON_IsString(side) || std::string(side->valuestring) != "-y") {
-        *err = "\"person_side\" must be \"-y\" (DESIGN section 12, item 5)";
+        *err = "\"person_side\" must be \"-y\" (docs/DESIGN.md §12.5)";
         return false;
     }
     return check_radii(c->radii, err);

@@ -1,4 +1,4 @@
-// hostsim/cell.h - the work cell (DESIGN section 9): world frame W on the floor under the
+// hostsim/cell.h - the work cell (docs/DESIGN.md §9): world frame W on the floor under the
 // robot base, z up; the robot base B on the tabletop, T_W_B = translation (0, 0, 0.75) m;
 // the person on the -y side of the table. data/cell.json holds the same numbers as
 // default_cell() (tests/sim checks that); --cell FILE replaces them.
@@ -23,7 +23,7 @@ struct MannequinRadii {
     double head = 0.10;      // [m] HEAD sphere
 };
 
-// The firmware's conservative capsule radii (DESIGN section 8): upper arm, forearm,
+// The firmware's conservative capsule radii (docs/DESIGN.md §8): upper arm, forearm,
 // torso, head [m].
 constexpr double kFirmwareRadiusUpperArm = 0.06;
 constexpr double kFirmwareRadiusForearm = 0.05;

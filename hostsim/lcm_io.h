@@ -21,7 +21,7 @@
 
 namespace hostsim {
 
-// Channel names (DESIGN section 10).
+// Channel names (docs/DESIGN.md §10).
 // The channel names of lcmtypes/hrc_channels.h (the one place they are written).
 extern const char *const kChannelStatus;   // HRC_CHANNEL_PANDA_STATUS
 extern const char *const kChannelCommand;  // HRC_CHANNEL_PANDA_COMMAND

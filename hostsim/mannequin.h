@@ -1,6 +1,6 @@
 // hostsim/mannequin.h - the person as kinematic ODE capsules, moved from the trace.
 //
-// Parts (DESIGN section 8, §4.1.3): right/left upper arm RS-RE / LS-LE, right/left forearm
+// Parts (docs/DESIGN.md §8, thesis §4.1.3): right/left upper arm RS-RE / LS-LE, right/left forearm
 // RE-RW / LE-LW, torso ABD-SPINE (capsules), head: a sphere at HEAD; radii from the cell
 // (MannequinRadii, the person's physical size). The bodies are ODE kinematic bodies: they
 // are posed every physics step from the trace (Trace::sample_truth) and never simulated;

@@ -20,7 +20,7 @@ void print_usage(FILE *f)
                  "executes PANDA_COMMAND. Lockstep: step k runs when the PANDA_COMMAND with utime ==\n"
                  "PANDA_STATUS(k).utime (= k * period in us) has arrived.\n\n"
                  "  --urdf FILE           robot URDF (default data/panda.urdf)\n"
-                 "  --trace FILE          skeleton trace CSV (DESIGN section 8); default: no person\n"
+                 "  --trace FILE          skeleton trace CSV (docs/DESIGN.md §8); default: no person\n"
                  "  --cell FILE           cell layout JSON (default: built-in, = data/cell.json)\n"
                  "  --phase-offset S      trace time at simulation time 0 [s] (default 0)\n"
                  "  --duration S          simulated time to run [s]; 0 = until SIGINT/SIGTERM (default 0)\n"

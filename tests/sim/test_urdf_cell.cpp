@@ -1,6 +1,6 @@
 // tests/sim/test_urdf_cell.cpp - hostsim's URDF loader and cell file: data/panda.urdf
 // loads as 8 rigid links (the flange merged into link 7) and 7 hinges with the Panda's
-// limits (DESIGN section 5), masses and inertias are physical, bad URDFs are refused with
+// limits (docs/DESIGN.md §5), masses and inertias are physical, bad URDFs are refused with
 // a reason, and data/cell.json equals the built-in cell; bad cells are refused.
 #include <cstdlib>
 #include <string>
@@ -124,7 +124,7 @@ void test_the_cell_file_equals_the_built_in_cell(void **)
     }
     const CellConfig d = default_cell();
     assert_true(c.T_W_B.isApprox(d.T_W_B, 1e-15));
-    assert_close(c.T_W_B.translation().z(), 0.75, 0.0); // DESIGN section 9
+    assert_close(c.T_W_B.translation().z(), 0.75, 0.0); // docs/DESIGN.md §9
     assert_true(c.table_center_W == d.table_center_W && c.table_size == d.table_size);
     assert_close(c.table_center_W.z() + 0.5 * c.table_size.z(), 0.75, 1e-15); // the base sits on the top
     assert_true(c.gravity_W == d.gravity_W);

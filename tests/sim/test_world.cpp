@@ -81,7 +81,7 @@ void test_bodies_start_at_the_urdf_pose_of_q0_on_the_base(void **)
         const Eigen::Isometry3d expect = default_cell().T_W_B * T[static_cast<size_t>(i)];
         assert_true(sim.world().T_W_link(i).isApprox(expect, 1e-12));
     }
-    // DESIGN section 5: at this q the flange is at (0.473724, 0, 0.515513) in B.
+    // docs/DESIGN.md §5: at this q the flange is at (0.473724, 0, 0.515513) in B.
     const Vector3d tip = sim.p_W_flange();
     assert_close(tip.x(), 0.473724, 1e-6);
     assert_close(tip.y(), 0.0, 1e-9);

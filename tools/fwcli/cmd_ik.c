@@ -1,4 +1,4 @@
-/* cmd_ik.c - fwcli svd and dls (DESIGN section 11): the damped-IK core's SVD and DLS inverse. */
+/* cmd_ik.c - fwcli svd and dls (docs/DESIGN.md §11): the damped-IK core's SVD and DLS inverse. */
 #include "commands.h"
 #include "ik.h"
 

@@ -1,4 +1,4 @@
-/* cmd_kin.c - fwcli fk and jacobian (DESIGN section 11): Panda FK and the TCP Jacobian. */
+/* cmd_kin.c - fwcli fk and jacobian (docs/DESIGN.md §11): Panda FK and the TCP Jacobian. */
 #include <string.h>
 
 #include "commands.h"

@@ -1,4 +1,4 @@
-/* cmd_safety.c - fwcli distance and supervisor (DESIGN section 11): the safety core's closed-form
+/* cmd_safety.c - fwcli distance and supervisor (docs/DESIGN.md §11): the safety core's closed-form
  * distances and its state machine alone.
  *
  * distance   {"p":[3], "a":[3], "b":[3], "r":x}                      point - capsule

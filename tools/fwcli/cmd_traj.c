@@ -1,4 +1,4 @@
-/* cmd_traj.c - fwcli lspb (DESIGN section 11): the LSPB time law with scripted pauses.
+/* cmd_traj.c - fwcli lspb (docs/DESIGN.md §11): the LSPB time law with scripted pauses.
  *
  * {"D": m, "theta": rad, "v_max", "a_max", "w_max", "alpha_max", "j_max", "dt", "ticks": n,
  *  "pause": [[k0, k1], ...]}  ->  {"s": [n], "sdot": [n]}

@@ -1,5 +1,5 @@
 /*
- * commands.h - the fwcli command table (DESIGN section 11). One line per command:
+ * commands.h - the fwcli command table (docs/DESIGN.md §11). One line per command:
  *     X(name, "one-line description")
  * and a handler `fwcli_status_t fwcli_cmd_<name>(const cJSON *in, cJSON *out, fwcli_err_t *err)`
  * in cmd_<name>.c. Add a command by adding its line here and its file beside this one.

@@ -1,5 +1,5 @@
 /*
- * fwcli - the firmware's primitives from the command line (DESIGN section 11).
+ * fwcli - the firmware's primitives from the command line (docs/DESIGN.md §11).
  *
  *   build/bin/fwcli <command>     reads one JSON object per line on stdin, writes one per line
  *

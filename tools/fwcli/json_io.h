@@ -4,7 +4,7 @@
  * Readers fail with a message naming the key and index ("q[3] is not a finite number") and
  * never return partial data: numbers must be JSON numbers and finite (null, strings, bools
  * and 1e999 are refused), arrays must have the exact length asked for.
- * Writers turn non-finite numbers into null (DESIGN section 11).
+ * Writers turn non-finite numbers into null (docs/DESIGN.md §11).
  */
 #ifndef FWCLI_JSON_IO_H
 #define FWCLI_JSON_IO_H

@@ -1,5 +1,5 @@
 /* hal_virtual.c - fwsim's cycle counter: a virtual clock, so every run is deterministic
- * (DESIGN section 3: no wall-clock time enters the computation). Each read advances it by a
+ * (docs/DESIGN.md §3: no wall-clock time enters the computation). Each read advances it by a
  * fixed amount, so every tick "takes" the same, in-budget time. */
 #include "ctrl_hal.h"
 

@@ -1,7 +1,7 @@
 """Human skeleton traces: the project trace format, importers and synthesis.
 
 Modules:
-  trace_io   read/write the project trace format (DESIGN.md section 8), strict validation
+  trace_io   read/write the project trace format (docs/DESIGN.md §8), strict validation
   align      sensor-to-world alignment (thesis §4.1.1, §5.1.1)
   mapping    source-joint -> project-joint mapping tables and the --map override syntax
   bvh        BVH motion capture importer (python -m traces.bvh --help)

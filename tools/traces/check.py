@@ -25,7 +25,7 @@ def summary(path):
 
 
 def main(argv=None):
-    p = make_parser(TOOL, "Validate project trace files (DESIGN.md section 8).", None)
+    p = make_parser(TOOL, "Validate project trace files (docs/DESIGN.md §8).", None)
     p.add_argument("traces", nargs="+", help="trace CSV files")
     a = p.parse_args(argv)
     status = 0

@@ -1,4 +1,4 @@
-"""Source-joint -> project-joint mapping (the joints of DESIGN.md section 8).
+"""Source-joint -> project-joint mapping (the joints of docs/DESIGN.md §8).
 
 A mapping gives, for each project joint J in JOINTS, a list of alternatives; an alternative is a
 tuple of source joint names whose mean position becomes J (one name: that joint; two names: their

@@ -1,4 +1,4 @@
-"""The project trace format (DESIGN.md section 8): reader and writer with strict validation.
+"""The project trace format (docs/DESIGN.md §8): reader and writer with strict validation.
 
 A trace is a CSV file with one header line and one row per skeleton frame:
 
