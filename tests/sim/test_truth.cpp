@@ -210,6 +210,60 @@ double ref_point_cylinder(const Vector3d &p, const Isometry3d &T, double r, doub
     return std::hypot(dr, dz);
 }
 
+// Seeded lattice configurations where FCL 0.7's GJK or EPA has failed its assertions or not
+// terminated (a sphere centre or a segment end exactly on a cylinder's barrel, cap or rim, at
+// lattice-aligned poses): every case must terminate, and a shape whose core only touches the
+// cylinder (the segment reference distance to the solid is 0 at the end and > 0 inside the
+// segment) overlaps by its radius.
+void test_lattice_touching_configurations_terminate_with_the_radius_as_depth(void **)
+{
+    test_rng_t rng;
+    test_rng_seed(&rng, 2024u);
+    const auto lattice = [&rng](double step, int n) {
+        return step * static_cast<double>(static_cast<int>(test_rng_uniform(&rng, -n, n + 1)));
+    };
+    int touching = 0, deeper = 0;
+    double worst = 0.0;
+    for (int k = 0; k < 1500; k++) {
+        const double R = 0.1, H = 0.1, rs = 0.025 * (1 + k % 3);
+        const Isometry3d T = pose(Vector3d(lattice(0.05, 4), lattice(0.05, 4), lattice(0.05, 4)),
+                                  Eigen::AngleAxisd((k % 4) * M_PI / 2, (k % 8 < 4) ? Vector3d::UnitX() : Vector3d::UnitZ()));
+        const double ang = M_PI / 4 * static_cast<double>(k % 8);
+        Vector3d p;
+        switch ((k / 8) % 3) {
+        case 0: p = Vector3d(R * std::cos(ang), R * std::sin(ang), lattice(0.025, 3)); break;  // barrel
+        case 1: p = Vector3d(lattice(0.025, 2), lattice(0.025, 2), (k % 2) ? H : -H); break;   // cap
+        default: p = Vector3d(R * std::cos(ang), R * std::sin(ang), (k % 2) ? H : -H); break; // rim
+        }
+        const Vector3d q = p + Vector3d(lattice(0.05, 6), lattice(0.05, 6), lattice(0.05, 6));
+        const Convex cyl = Convex::cylinder(T, R, 2 * H);
+        const ShapeDistance ds = shape_distance(Convex::sphere(T * p, rs), cyl);
+        if (std::fabs(ds.distance + rs) > 1e-12) {
+            fail_msg("case %d (seed 2024): sphere on the surface: %.12f, expected %.12f", k, ds.distance, -rs);
+        }
+        if ((q - p).norm() < 1e-9) {
+            continue;
+        }
+        const ShapeDistance dc = shape_distance(cyl, Convex::capsule(T * p, T * q, rs));
+        const double inside = min_convex([&](double t) { return ref_point_cylinder(p + (0.02 + 0.98 * t) * (q - p),
+                                                                                    Isometry3d::Identity(), R, 2 * H); });
+        if (inside > 1e-4) { // the segment leaves the cylinder at p: its core only touches
+            touching++;
+            worst = std::max(worst, std::fabs(dc.distance + rs));
+            if (std::fabs(dc.distance + rs) > 3.0 * kEpaTolerance) {
+                fail_msg("case %d (seed 2024): touching capsule: %.9f, expected %.9f", k, dc.distance, -rs);
+            }
+        } else {
+            deeper++;
+            if (!(dc.distance <= -rs + 3.0 * kEpaTolerance) || dc.epa_failed) {
+                fail_msg("case %d (seed 2024): capsule into the cylinder: %.9f > %.9f", k, dc.distance, -rs);
+            }
+        }
+    }
+    print_message("lattice: %d touching capsules (worst %.3g m off the radius), %d going in\n", touching, worst, deeper);
+    assert_true(touching > 200 && deeper > 200);
+}
+
 void test_random_capsule_pairs_match_the_segment_reference(void **)
 {
     test_rng_t rng;
@@ -316,6 +370,7 @@ int main(void)
         cmocka_unit_test(test_penetrating_sphere_swept_shapes_are_exact_without_epa),
         cmocka_unit_test(test_deep_penetration_into_a_cylinder_gives_the_depth),
         cmocka_unit_test(test_random_deep_penetrations_match_the_nearest_face_depth),
+        cmocka_unit_test(test_lattice_touching_configurations_terminate_with_the_radius_as_depth),
         cmocka_unit_test(test_random_capsule_pairs_match_the_segment_reference),
         cmocka_unit_test(test_random_cylinder_pairs_match_the_point_cylinder_reference),
         cmocka_unit_test(test_the_culled_minimum_equals_brute_force),
