@@ -149,26 +149,20 @@ def find(text):
     return found
 
 
+def _numbers(root, doc, pattern):
+    """The section numbers matched by `pattern` (group 1) at the start of doc's lines."""
+    with open(os.path.join(root, doc), encoding="utf-8") as f:
+        return [m.group(1) for m in (re.match(pattern, line) for line in f) if m]
+
+
 def design_headings(root):
     """Section numbers of docs/DESIGN.md's headings: "## 3. The tick" -> "3", "### 3.2 ..." -> "3.2"."""
-    heads = []
-    with open(os.path.join(root, DESIGN_DOC), encoding="utf-8") as f:
-        for line in f:
-            m = re.match(r"^(#{2,4})\s+(" + NUM + r")\.?\s+\S", line)
-            if m:
-                heads.append(m.group(2))
-    return heads
+    return _numbers(root, DESIGN_DOC, r"^#{2,4}\s+(" + NUM + r")\.?\s+\S")
 
 
 def reference_rows(root):
     """Thesis sections with a row in docs/REFERENCES.md ("| §4.1.3 | ... |")."""
-    rows = []
-    with open(os.path.join(root, REFERENCES_DOC), encoding="utf-8") as f:
-        for line in f:
-            m = re.match(r"^\|\s*§(" + NUM + r")\s*\|", line)
-            if m:
-                rows.append(m.group(1))
-    return rows
+    return _numbers(root, REFERENCES_DOC, r"^\|\s*§(" + NUM + r")\s*\|")
 
 
 def files(root):
