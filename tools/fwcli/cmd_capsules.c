@@ -1,4 +1,4 @@
-/* cmd_capsules.c - fwcli capsules (DESIGN section 11): the safety geometry the firmware measures,
+/* cmd_capsules.c - fwcli capsules (docs/DESIGN.md §11): the safety geometry the firmware measures,
  * for tools that draw it (tools/viz, tools/export), so no tool re-types a table.
  *
  * capsules {"q":[7], "T_W_B":4x4, "skeleton":11x3, "T_W_S":4x4, "human":{...}}, every key optional
