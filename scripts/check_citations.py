@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""scripts/check_citations.py [--root DIR] [--list] - do the tree's citations resolve?
+"""scripts/check_citations.py [--root DIR] [--list] [--update-baseline] - do the tree's citations resolve?
 
 Every DESIGN citation (canonical `docs/DESIGN.md §8`, or a legacy spelling such as `DESIGN
 section 8` / `DESIGN 12.4`) must name a heading of docs/DESIGN.md, and every thesis section
@@ -22,6 +22,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     ap.add_argument("--list", action="store_true", help="print every citation found")
+    ap.add_argument("--update-baseline", action="store_true",
+                    help="write today's legacy counts into scripts/citations_legacy.txt (after merging "
+                         "branches written before the rename), then check")
     a = ap.parse_args()
     root = a.root
     checks = []  # (name, problems)
@@ -63,6 +66,8 @@ def main():
                    unresolved("thesis", rows, f"{citations.REFERENCES_DOC}'s table")))
 
     legacy = collections.Counter(name for name, _ in found["legacy"])
+    if a.update_baseline:
+        citations.write_baseline(root, legacy)
     allowed = citations.load_baseline(root)
     problems = []
     for name, n in sorted(legacy.items()):

@@ -14,7 +14,7 @@ PACKAGES=(
   libode-dev                            # host simulator physics
   liblcm-dev liblcm-bin                 # LCM transport, lcm-gen, lcm-logger
   libsodium-dev                         # HMAC-SHA256 of the safety inputs (lcmtypes/hrc_auth.c)
-  libfcl-dev libccd-dev                 # simulator ground-truth distances (FCL on libccd: GJK/EPA)
+  libfcl-dev libccd-dev                 # hostsim's ground truth (FCL on libccd); make bench compares against FCL
   libcmocka-dev                         # unit-test framework
   liburdfdom-dev                        # URDF parsing (hostsim, URDF test)
   libcjson-dev                          # JSON for fwcli and scenario files (not a hand parser)
@@ -24,7 +24,6 @@ PACKAGES=(
   qemu-system-arm                       # golden vectors on an emulated Cortex-M7 (MPS2-AN500)
   valgrind                              # make bench: instruction counts per tick (callgrind)
   chromium                              # headless browser: tools/viz screenshots, the scene.html test
-  libfcl-dev                            # make bench: the capsule distance against FCL (issue 15)
 )
 
 missing=()

@@ -69,6 +69,9 @@ def test_a_legacy_spelling_beyond_the_baseline_fails(tmp_path):
     root = tree(tmp_path, {"tools/new.c": "/* DESIGN 3 */\n"})
     rc, out = run(CHECK, root)
     assert rc == 1 and "tools/new.c:1: 1 legacy" in out and "0 allowed" in out
+    # after merging a branch written before the rename: today's counts become the baseline
+    rc, out = run(CHECK, root, "--update-baseline")
+    assert rc == 0 and "tools/new.c 1" in (tmp_path / "scripts/citations_legacy.txt").read_text(), out
 
 
 def test_the_rename_rewrites_every_spelling_and_is_idempotent(tmp_path):
