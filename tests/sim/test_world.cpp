@@ -81,7 +81,7 @@ void test_bodies_start_at_the_urdf_pose_of_q0_on_the_base(void **)
         const Eigen::Isometry3d expect = default_cell().T_W_B * T[static_cast<size_t>(i)];
         assert_true(sim.world().T_W_link(i).isApprox(expect, 1e-12));
     }
-    // DESIGN section 5: at this q the flange is at (0.473724, 0, 0.515513) in B.
+    // docs/DESIGN.md §5: at this q the flange is at (0.473724, 0, 0.515513) in B.
     const Vector3d tip = sim.p_W_flange();
     assert_close(tip.x(), 0.473724, 1e-6);
     assert_close(tip.y(), 0.0, 1e-9);
@@ -243,9 +243,8 @@ Trace person_with_head_at(const Vector3d &head, const Vector3d &far)
 {
     const auto f = [&](int j, int a) { return (j == kHEAD) ? head[a] : far[a]; };
     Trace tr;
-    std::istringstream in(simtest::trace_header() + simtest::trace_row(0.0, f) + simtest::trace_row(10.0, f));
     std::string err;
-    if (!tr.parse(in, "mem", &err)) {
+    if (!tr.parse(simtest::trace_header() + simtest::trace_row(0.0, f) + simtest::trace_row(10.0, f), "mem", &err)) {
         fail_msg("%s", err.c_str());
     }
     return tr;
