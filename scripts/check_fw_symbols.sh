@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scripts/check_fw_symbols.sh OBJ... - fail if a firmware core object references the heap or
-# stdio. The pure cores (DESIGN section 2) may not allocate or do I/O; this is checked on the
+# stdio. The pure cores (docs/DESIGN.md §2) may not allocate or do I/O; this is checked on the
 # compiled objects, so a call hidden behind a macro is caught too.
 set -euo pipefail
 FORBIDDEN='malloc|calloc|realloc|free|aligned_alloc|posix_memalign|printf|fprintf|sprintf|snprintf|vprintf|vfprintf|vsnprintf|puts|fputs|putchar|fputc|putc|fwrite|fread|fopen|fclose|fflush|fgets|fgetc|getchar|scanf|fscanf|sscanf|perror|stdout|stderr|stdin|exit|abort'

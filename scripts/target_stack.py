@@ -16,8 +16,8 @@ Result: the maximum over all call paths from --root of the sum of the frames on 
 A tail call (b.w) reuses the caller's frame in reality; adding it anyway is conservative.
 
 Errors (exit status 1, every one listed): recursion (a cycle reachable from the root), an
-indirect call reachable from the root (function pointers are banned in the tick path: DESIGN
-section 4), a dynamic (-fstack-usage "dynamic", e.g. alloca/VLA) frame, a function found
+indirect call reachable from the root (function pointers are banned in the tick path: docs/DESIGN.md
+§4), a dynamic (-fstack-usage "dynamic", e.g. alloca/VLA) frame, a function found
 neither in a .ci file nor in the ELF.
 
 --isr FN adds one preemption by the exception handler FN to the root's worst case: the

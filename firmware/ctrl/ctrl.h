@@ -1,6 +1,6 @@
 /*
  * ctrl.h - the control tick: kin, ik, traj and safety joined into the controller the thesis
- * evaluates (DESIGN sections 3, 8, 9; thesis §2.6.3, §5.2).
+ * evaluates (docs/DESIGN.md §3, §8, §9; thesis §2.6.3, §5.2).
  *
  * One call per control period:
  *     fw_ctrl_tick(&ctrl, &cfg, &in, &out);
@@ -23,7 +23,7 @@
  * lags the servo; the measured q and dq feed the safety path (distances, S_p, robot-state
  * checks) and the following-error monitor.
  *
- * Speed and separation monitoring (DESIGN 13, cfg->safety.sup.ssm): CONTINUOUS bounds the task
+ * Speed and separation monitoring (docs/DESIGN.md §13, cfg->safety.sup.ssm): CONTINUOUS bounds the task
  * speed every tick through the time scale k (ctrl_ssm.c: the largest speed whose S_p fits the
  * separation, mapped through the path speed of the TCP and the fastest proxy point toward the
  * person; the LSPB runs on the scaled clock, the vector field is scaled by the same k); HOLD is
@@ -254,7 +254,7 @@ typedef struct {
     fw_real q_meas_last[FW_CTRL_NJ]; /* last measured q (used while the robot stream is stale) */
 } fw_ctrl_t;
 
-/* Defaults of DESIGN section 8 / Tables 4.1, 6.2, 6.6 for scenario 1..5 at period dt. */
+/* Defaults of docs/DESIGN.md §8 / Tables 4.1, 6.2, 6.6 for scenario 1..5 at period dt. */
 fw_status_t fw_ctrl_cfg_default(fw_ctrl_cfg_t *cfg, uint32_t scenario, fw_real dt);
 /* FW_OK, or an error with *why naming what is wrong (ranges, consistency, sub-configs). */
 fw_status_t fw_ctrl_cfg_check(const fw_ctrl_cfg_t *cfg, const char **why);

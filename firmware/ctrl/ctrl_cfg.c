@@ -1,9 +1,9 @@
-/* ctrl_cfg.c - controller defaults per scenario (DESIGN section 8, Tables 4.1, 6.2, 6.6) and
+/* ctrl_cfg.c - controller defaults per scenario (docs/DESIGN.md §8, Tables 4.1, 6.2, 6.6) and
  * the configuration check. Where the thesis leaves a value blank or gives one tuned for its
- * 90 ms CoppeliaSim tick, the choice and its reason are stated next to it (DESIGN 12.7). */
+ * 90 ms CoppeliaSim tick, the choice and its reason are stated next to it (docs/DESIGN.md §12.7). */
 #include "ctrl.h"
 
-/* Thesis targets (world frame, DESIGN section 9). */
+/* Thesis targets (world frame, docs/DESIGN.md §9). */
 static const fw_real GOAL_S1_W[3] = {FW_R(0.650), FW_R(-0.300), FW_R(0.900)};
 static const fw_real GOAL_S3_W[3] = {FW_R(0.468), FW_R(-0.360), FW_R(1.300)};
 
@@ -105,7 +105,7 @@ fw_status_t fw_ctrl_cfg_default(fw_ctrl_cfg_t *cfg, uint32_t scenario, fw_real d
                                  : ((scenario <= 4u) ? FW_CTRL_TASK_LSPB : FW_CTRL_TASK_FIXED_TCP);
     cfg->dt = dt;
     cfg->budget_frac = FW_R(0.6); /* §3.6.2 beta */
-    cfg->overrun_gain = FW_R(0.7); /* DESIGN 3 eta */
+    cfg->overrun_gain = FW_R(0.7); /* docs/DESIGN.md §3 eta */
     cfg->T_W_B = fw_tf_identity();
     cfg->T_W_B.p = fw_v3(FW_R(0.0), FW_R(0.0), FW_R(0.75)); /* base on the tabletop */
     cfg->kin = kin_cfg_default();
@@ -127,7 +127,7 @@ fw_status_t fw_ctrl_cfg_default(fw_ctrl_cfg_t *cfg, uint32_t scenario, fw_real d
     cfg->safety.human.tracking_enabled = human;
     /* S4 freezes the LSPB phase (STOP/RELEASE); S2 and S5 keep reshaping in the null space. */
     cfg->safety.sup.hold_policy = (scenario == 4u) ? SAFETY_HOLD_FREEZE : SAFETY_HOLD_RESHAPE;
-    /* DESIGN 13: continuous SSM (the speed follows the separation, HOLD is the protective stop);
+    /* docs/DESIGN.md §13: continuous SSM (the speed follows the separation, HOLD is the protective stop);
      * scenario key safety.ssm = stop_only restores the stop-and-go of before */
     cfg->safety.sup.ssm = SAFETY_SSM_CONTINUOUS;
     return FW_OK;

@@ -1,5 +1,5 @@
 /* ctrl_guard.c - the last stage before the output: controlled stops and hold-last-safe
- * (DESIGN section 3, §3.4.3), the joint-acceleration guard and the position integration. */
+ * (docs/DESIGN.md §3, thesis §3.4.3), the joint-acceleration guard and the position integration. */
 #include "ctrl_internal.h"
 
 void ctrl_decelerate(const fw_ctrl_cfg_t *cfg, const fw_real dq_prev[FW_CTRL_NJ], fw_real dq_out[FW_CTRL_NJ])

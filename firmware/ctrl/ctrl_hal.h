@@ -1,7 +1,7 @@
 /*
  * ctrl_hal.h - the hardware abstraction the tick needs: a free-running cycle counter.
  *
- * The controller measures its own compute time (DESIGN section 3: the static tick budget and
+ * The controller measures its own compute time (docs/DESIGN.md §3: the static tick budget and
  * the overrun policy) by reading the counter at the start and the end of every tick. The
  * counter is bound at link time, not through a function pointer (no indirect calls in the
  * safety path): each executable links exactly one implementation:

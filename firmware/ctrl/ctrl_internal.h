@@ -48,7 +48,7 @@ void ctrl_ssm_prepare(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const kin_frames_t
 ctrl_ssm_out_t ctrl_ssm_bound(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const safety_out_t *so,
                               fw_ctrl_telemetry_t *tel);
 /* dq decelerated toward rest by at most ddq_stop dt per joint, direction kept (hold-last-safe
- * and controlled stops, DESIGN section 3). */
+ * and controlled stops, docs/DESIGN.md §3). */
 void ctrl_decelerate(const fw_ctrl_cfg_t *cfg, const fw_real dq_prev[FW_CTRL_NJ], fw_real dq_out[FW_CTRL_NJ]);
 /* Joint-acceleration guard: dq_out = dq_prev + clip(dq_in - dq_prev, +-ddq_stop dt).
  * Returns true if it limited anything. */

@@ -1,5 +1,5 @@
 /* ctrl_ssm.c - the speed side of speed-and-separation monitoring (ISO/TS 15066 clause 5.5.4,
- * DESIGN 8 and 13): one speed-bound function for the LSPB and the vector field.
+ * docs/DESIGN.md §8 and §13): one speed-bound function for the LSPB and the vector field.
  *
  * The bound. The supervisor stops at d <= max(r_stop, S_p(v_r)), S_p evaluated at the robot's
  * speed toward the person. The task speed is therefore bounded, every tick, by the largest

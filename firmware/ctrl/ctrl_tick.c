@@ -1,5 +1,5 @@
 /* ctrl_tick.c - fw_ctrl_init and the tick: fw_ctrl_tick calls the stages of ctrl.h in order,
- * one static function each (DESIGN section 3; §2.6.3, §5.2). */
+ * one static function each (docs/DESIGN.md §3; §2.6.3, §5.2). */
 #include <string.h>
 
 #include "ctrl_hal.h"
@@ -33,7 +33,7 @@ fw_status_t fw_ctrl_init(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const char **wh
     if ((st != FW_OK) && (why != NULL) && (*why == NULL)) {
         *why = "module configuration refused (ik, vector field, rate limiter or safety)";
     }
-    /* budget = beta T_c in HAL cycles (DESIGN section 3) */
+    /* budget = beta T_c in HAL cycles (docs/DESIGN.md §3) */
     const fw_real budget = cfg->budget_frac * cfg->dt * (fw_real)fw_hal_cycles_per_second();
     c->budget_cycles = (budget >= FW_R(4294967295.0)) ? UINT32_MAX : (uint32_t)budget;
     c->ik_ok_prev = true;
@@ -386,7 +386,7 @@ fw_status_t fw_ctrl_tick(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_i
     stage_monitors(c, cfg, &k);             /* 12    runtime monitors */
     stage_outputs(c, cfg, &k, out);         /* 13    outputs and telemetry */
 
-    /* the static budget: compute time of this tick against beta T_c (DESIGN section 3) */
+    /* the static budget: compute time of this tick against beta T_c (docs/DESIGN.md §3) */
     const uint32_t cycles = fw_hal_cycles() - cycles_start; /* modular: wrap-safe */
     c->overrun_pending = cycles > c->budget_cycles;
     tel->compute_cycles = cycles;

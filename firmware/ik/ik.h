@@ -1,6 +1,6 @@
 /*
  * ik.h - inverse kinematics core: damped SVD, DLS inverse, strict null-space projector, leak
- * guard, task-priority composition and joint-space saturation (DESIGN section 6; thesis §3.3.3 -
+ * guard, task-priority composition and joint-space saturation (docs/DESIGN.md §6; thesis §3.3.3 -
  * §3.3.6, §4.4.7, §4.5.4, §6.1.1).
  *
  * Per tick the controller calls
@@ -155,10 +155,10 @@ fw_status_t ik_manip_dir(const ik_svd_t *svd, fw_real rank_tol, const fw_vec_t *
 
 /* ========================== null space and leak guard (ik_nullspace.c) ====================== */
 
-/* LEAK_THR (§3.3.5, §4.5.4, DESIGN section 8 defaults) [task twist units: m/s, rad/s]. */
+/* LEAK_THR (§3.3.5, §4.5.4, docs/DESIGN.md §8 defaults) [task twist units: m/s, rad/s]. */
 #define IK_LEAK_THR FW_R(1e-6)
 
-/* Exact projector onto the numerical null space from the SVD (DESIGN 12.2):
+/* Exact projector onto the numerical null space from the SVD (docs/DESIGN.md §12.2):
  * N = I - V_r V_r^T = sum_{i >= rank} v_i v_i^T (n x n), computed in the first form from the r
  * right singular vectors only (so a thin SVD will do); exactly symmetric. */
 fw_status_t ik_nullspace_projector(const ik_svd_t *svd, uint32_t rank, fw_mat_t *N);
@@ -282,7 +282,7 @@ typedef struct {
     fw_mat_t N;          /* joint-weighted exact null-space projector W_q^-1/2 N~ W_q^1/2 [-] */
 } ik_t;
 
-/* Defaults (DESIGN section 8 / thesis Table 6.2 where given; the rest chosen and argued in
+/* Defaults (docs/DESIGN.md §8 / thesis Table 6.2 where given; the rest chosen and argued in
  * ik_cfg.c): full pose task, kappa schedule 0.01 -> 0.15 over kappa 25 -> 250, joint caps
  * 1.0 rad/s, step cap 6 deg/tick, LEAK_THR 1e-6, T_c = 1 ms. */
 ik_cfg_t ik_cfg_default(void);

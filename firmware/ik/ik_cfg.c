@@ -1,8 +1,8 @@
 /*
  * ik_cfg.c - default IK configuration and its validation (refuse bad values with a reason).
  *
- * Defaults and where they come from (thesis Table 4.1 leaves damping and weights blank, DESIGN
- * 12.7: chosen here, documented, tested):
+ * Defaults and where they come from (thesis Table 4.1 leaves damping and weights blank, docs/DESIGN.md
+ * §12.7: chosen here, documented, tested):
  *   task            full 6x7 pose task, unit task metric and joint weights (§3.3.4, §4.5.2)
  *   damping         kappa schedule (§3.3.3): lambda 0.01 -> 0.15 as kappa 25 -> 250. The Panda's
  *                   6x7 TCP Jacobian has kappa ~ 3..20 in its usual workspace, so normal motion
@@ -12,12 +12,12 @@
  *                   sigma_min schedule bounds (§6.1.1): 0.02 .. 0.10.
  *   sigma_floor     1e-6: bounds the gain of a weak direction by floor / lambda^2 <= 0.01.
  *   rank            automatic tolerance max(m, n) eps s_0 (sigma_rank = 0).
- *   leak            LEAK_THR 1e-6 (DESIGN section 8), lambda_leak 0.05 (§4.4.7: 0 < l << 1).
+ *   leak            LEAK_THR 1e-6 (docs/DESIGN.md §8), lambda_leak 0.05 (§4.4.7: 0 < l << 1).
  *   posture         q_rest = Franka's "ready" pose PANDA_Q_READY (panda_model.h), inside
  *                   all limits (the thesis' Table 6.2 q_rest has q4 = 0.20, outside joint 4's
  *                   [-3.0718, -0.0698]); K_post 0.08 1/s and cap 0.10 rad/s (Table 6.2).
  *   barrier         0.15 rad band, 0.3 rad/s at the limit.
- *   caps            1.0 rad/s per joint and 6 deg per tick (DESIGN section 8, Table 6.2); the
+ *   caps            1.0 rad/s per joint and 6 deg per tick (docs/DESIGN.md §8, Table 6.2); the
  *                   position clamp keeps 1 deg inside the hardware limits; T_c = 1 ms.
  */
 #include <stddef.h>

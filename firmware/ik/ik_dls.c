@@ -1,6 +1,6 @@
 /*
  * ik_dls.c - damping schedules and the damped least-squares inverse from the SVD (§3.3.3,
- * §3.3.4, §6.1.1, S2), DESIGN section 6.
+ * §3.3.4, §6.1.1, S2), docs/DESIGN.md §6.
  *
  *     J#_lambda = V diag(f_i) U^T,   f_i = s~_i / (s~_i^2 + lambda^2),   s~_i = max(s_i, sigma_floor)
  *

@@ -1,9 +1,9 @@
 /*
  * ik_nullspace.c - exact null-space projector from the SVD and the leak guard (§3.3.5, §4.4.7,
- * §4.5.4; DESIGN section 6 and 12.2).
+ * §4.5.4; docs/DESIGN.md §6 and §12.2).
  *
  * The thesis' N = I - J#_lambda J is not a projector when lambda > 0:
- * J N = U diag(s lambda^2 / (s^2 + lambda^2)) V^T (DESIGN 12.2). We use the projector onto the
+ * J N = U diag(s lambda^2 / (s^2 + lambda^2)) V^T (docs/DESIGN.md §12.2). We use the projector onto the
  * numerical null space of the SVD instead:
  *     N = I - V_r V_r^T = sum_{i >= r} v_i v_i^T,   r = numerical rank (ik_svd_rank),
  * formed as I - V_r V_r^T from the r singular vectors (a thin SVD suffices),

@@ -1,6 +1,6 @@
 /*
  * ik_saturate.c - the limiter chain after task-priority composition (§3.3.3, §6.1.1 "servo-aware
- * execution"; DESIGN section 6):
+ * execution"; docs/DESIGN.md §6):
  *     uniform scaling to the joint-rate caps -> per-joint clip -> per-tick step cap
  *     -> q_cmd = q + dt qdot -> position clamp with margin.
  * Uniform scaling keeps the direction of qdot, so the primary task is slowed, not bent; the

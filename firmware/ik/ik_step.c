@@ -1,5 +1,5 @@
 /*
- * ik_step.c - one IK tick: task-priority composition (§3.3.3 - §3.3.6; DESIGN section 6)
+ * ik_step.c - one IK tick: task-priority composition (§3.3.3 - §3.3.6; docs/DESIGN.md §6)
  *
  *     J_t  = S J                          task rows (full / translation / orientation-only §3.3.6)
  *     J~   = W_t^1/2 J_t W_q^-1/2         task metric (§3.3.4), joint weights (§4.5.2)

@@ -1,5 +1,5 @@
 /*
- * ik_svd.c - SVD of an m x n matrix (m, n <= 7) by one-sided (Hestenes) Jacobi (DESIGN section 6).
+ * ik_svd.c - SVD of an m x n matrix (m, n <= 7) by one-sided (Hestenes) Jacobi (docs/DESIGN.md §6).
  *
  * G is A (m >= n) or A^T (m < n): p x k with p = max(m, n) rows and k = min(m, n) columns.
  * Plane rotations from the right orthogonalise the columns of G, G W = U_k S with W orthogonal,

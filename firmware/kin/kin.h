@@ -1,7 +1,7 @@
 /*
  * kin.h - Panda forward kinematics, Jacobians, pose error and kinematic health indicators.
  *
- * Frames (DESIGN section 4): B robot base, L1..L7 link frames (modified DH: frame i sits on
+ * Frames (docs/DESIGN.md §4): B robot base, L1..L7 link frames (modified DH: frame i sits on
  * joint i and z_i is its axis), F flange, T tool centre point. T_B_T = T_B_F T_F_T with a
  * configurable tool transform T_F_T (identity by default; the Franka hand is
  * kin_tool_franka_hand()).
@@ -41,7 +41,7 @@ typedef enum {
 
 /* Identity tool: the TCP is the flange. */
 kin_cfg_t kin_cfg_default(void);
-/* The Franka hand: 0.1034 m along z_F and -45 deg about z_F (DESIGN section 5). */
+/* The Franka hand: 0.1034 m along z_F and -45 deg about z_F (docs/DESIGN.md §5). */
 fw_tf_t kin_tool_franka_hand(void);
 
 /* All link frames, flange and TCP at q [rad]. FW_ERR_NANINF (frames set to identity) if q or the

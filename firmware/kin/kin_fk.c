@@ -1,4 +1,4 @@
-/* kin_fk.c - forward kinematics of the Panda by modified DH (§3.3.1, DESIGN section 5). */
+/* kin_fk.c - forward kinematics of the Panda by modified DH (§3.3.1, docs/DESIGN.md §5). */
 #include "kin.h"
 
 kin_cfg_t kin_cfg_default(void)

@@ -1,11 +1,11 @@
 /*
- * panda_model.h - the Franka Emika Panda as named constant tables (DESIGN section 5).
+ * panda_model.h - the Franka Emika Panda as named constant tables (docs/DESIGN.md §5).
  *
  * Kinematics: modified (Craig) Denavit-Hartenberg,
  *     A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(q_i) Tz(d_i),   i = 1..7,
  * then the flange A_F = Tz(d_F). Source: Franka Control Interface documentation
  * ("Denavit-Hartenberg parameters"), the same numbers as thesis Table 3.2. The thesis' §3.2.6
- * prints the standard-DH matrix for them, which is wrong for these parameters (DESIGN 12.1).
+ * prints the standard-DH matrix for them, which is wrong for these parameters (docs/DESIGN.md §12.1).
  *
  * Joint and Cartesian limits: Franka's published limits, thesis Table 3.1.
  *

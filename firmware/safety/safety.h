@@ -2,18 +2,18 @@
  * safety.h - the safety core: human capsules, robot proxies, closed-form distances, distance
  * conditioning, ISO/TS 15066 protective separation distance, repulsion and the supervisor.
  *
- * Per control tick the controller runs (§2.3.5, DESIGN section 3):
+ * Per control tick the controller runs (§2.3.5, docs/DESIGN.md §3):
  *   safety_human_update   skeleton frame -> validation, world alignment, capsules (§4.1)
  *   safety_proxies_pose   robot proxies on the kin_fk link frames, in W (§2.2.4, §6.1.5)
  *   safety_dist_query     proxies x human capsules: global / per-group minima, witnesses (§4.2)
- *   safety_cond_step      release-side debounce and rise-rate limit (§2.3.4, DESIGN 12.4)
+ *   safety_cond_step      release-side debounce and rise-rate limit (§2.3.4, docs/DESIGN.md §12.4)
  *   safety_sp_*           S_p = v_h (T_r + T_s) + v_r T_r + S_s + C + Z_d + Z_r (ISO/TS 15066)
  *   safety_sup_step       INIT TRACK CAUTION HOLD RECOVERY FAULT, pure transition (§2.5, §4.4)
  *   safety_rep_step       joint-rate bias for the null-space channel (§4.3)
  * or all of it in that order through safety_step (safety_tick.c).
  *
  * Frames: W world, B robot base, L0 = B, L1..L7 link frames of kin.h. Units: SI (m, s, rad)
- * except the supervisor, which decides on int32 micrometres and integer ticks (DESIGN 4).
+ * except the supervisor, which decides on int32 micrometres and integer ticks (docs/DESIGN.md §4).
  * Every struct is owned by the caller; nothing allocates; every loop has a compile-time bound.
  * Functions that can fail return fw_status_t and leave a documented safe output.
  */
@@ -33,7 +33,7 @@ extern "C" {
 #endif
 
 /* ---------------------------------------------------------------- bounds and constants */
-#define SAFETY_NUM_SKEL_JOINTS 11u    /* HC SC HEAD LS LE LW RS RE RW ABD SPINE (DESIGN 8) */
+#define SAFETY_NUM_SKEL_JOINTS 11u    /* HC SC HEAD LS LE LW RS RE RW ABD SPINE (docs/DESIGN.md §8) */
 #define SAFETY_NUM_BONES 10u          /* skeleton edges checked for length (safety_human.c) */
 #define SAFETY_NUM_HUMAN_CAPSULES 9u  /* 5 limb/torso capsules, head, 2 hands, keep-out */
 #define SAFETY_MAX_PROXIES 24u        /* robot proxies per configuration */
@@ -72,7 +72,7 @@ typedef enum {
 
 typedef enum { SAFETY_GROUP_PROXIMAL = 0, SAFETY_GROUP_MID = 1, SAFETY_GROUP_DISTAL = 2 } safety_group_t;
 
-/* Supervisor modes (DESIGN 8, 12.3: the thesis' other names map onto these): the one list.
+/* Supervisor modes (docs/DESIGN.md §8, §12.3: the thesis' other names map onto these): the one list.
  * The enum, safety_mode_name, the supervisor's per-mode output table (safety_supervisor.c),
  * safety_mode_moves (the controller's final gate), the Python facts (tools/panda_facts.py) and
  * the wire check against hrc.lcmt_fw_telemetry MODE_* (fw_host) are generated from it.
@@ -127,7 +127,7 @@ typedef enum { SAFETY_MODE_LIST(SAFETY_MODE_ENUM_) SAFETY_MODE_COUNT } safety_mo
     X(INPUT_RANGE, "input_range", true)        /* a supervisor input out of range */             \
     X(LOST_TARGET, "lost_target", true)        /* target validity withdrawn (§2.5.6) */          \
     X(IK_FAIL, "ik_fail", true)                /* IK reported failure */                         \
-    X(OVERRUN, "overrun", true)                /* two consecutive tick overruns (DESIGN 3) */    \
+    X(OVERRUN, "overrun", true)                /* two consecutive tick overruns (docs/DESIGN.md §3) */    \
     X(INTERNAL, "internal", true)              /* fault log, corrupted state, failed computing */\
     X(CONFIG, "config", true)                  /* invalid configuration */
 
@@ -325,7 +325,7 @@ typedef struct {
 void safety_cond_cfg_default(safety_cond_cfg_t *cfg, fw_real dt);
 fw_status_t safety_cond_init(safety_cond_t *c, const safety_cond_cfg_t *cfg);
 /* d = min(d_raw, min of the last n_debounce raw samples, d_prev + v_rise_max dt): never above
- * d_raw, so a stop is never delayed (DESIGN 12.4); only the release is debounced and limited.
+ * d_raw, so a stop is never delayed (docs/DESIGN.md §12.4); only the release is debounced and limited.
  * Invalid or non-finite d_raw: *d_out = 0, the filter restarts, FW_ERR_NANINF / FW_ERR_STATE. */
 fw_status_t safety_cond_step(safety_cond_t *c, const safety_cond_cfg_t *cfg, fw_real d_raw,
                              bool d_valid, fw_real *d_out);
@@ -366,7 +366,7 @@ fw_status_t safety_sp_compute(const safety_sp_cfg_t *cfg, const kin_frames_t *f,
 /* ----------------------------------------------------- supervisor (safety_supervisor.c) */
 typedef enum { SAFETY_HOLD_FREEZE = 0, SAFETY_HOLD_RESHAPE = 1 } safety_hold_policy_t;
 
-/* Speed and separation monitoring (DESIGN 13). STOP_ONLY: the classic bands, CAUTION below the
+/* Speed and separation monitoring (docs/DESIGN.md §13). STOP_ONLY: the classic bands, CAUTION below the
  * fixed r_caution with its distance speed map, a RECOVERY ramp aborted when the separation
  * drops below the release radius. CONTINUOUS: the controller bounds the task speed every tick
  * (the largest speed whose S_p fits the separation, ctrl_ssm.c) and hands the supervisor the

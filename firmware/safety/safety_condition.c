@@ -2,7 +2,7 @@
  * safety_condition.c - conditioning of the global minimum distance (§2.3.4, §2.4.1).
  *
  * The thesis debounces and rate-limits the distance in both directions. A filter that slows a
- * falling distance delays the stop, so here (DESIGN 12.4) both act on the release side only:
+ * falling distance delays the stop, so here (docs/DESIGN.md §12.4) both act on the release side only:
  *
  *   d_cond(k) = min( d_raw(k),                                 never above the raw value
  *                    min_{j < N} d_raw(k - j),                 release debounce (N samples)

@@ -5,7 +5,7 @@
  *   p0 = (-0.20, -0.40, 0.705) m for the thesis' mocap; world-frame traces use the identity).
  *
  * Validation (a failed check rejects the frame and names the cause; the safety layer then goes
- * to FAULT, DESIGN 8): order (sequence number and stamp strictly increasing), time (not from
+ * to FAULT, docs/DESIGN.md §8): order (sequence number and stamp strictly increasing), time (not from
  * the future, not older than LAT_THR on arrival), the tracker's validity flag, every joint
  * tracked, every coordinate finite and inside the room, every bone length inside anatomical
  * bounds and within bone_jump_max of the previous valid frame.
@@ -18,7 +18,7 @@
 
 #include "fw_fault.h"
 
-/* Capsule radii (§4.1.3, DESIGN 8 defaults). Conservative half-widths of an adult at about
+/* Capsule radii (§4.1.3, docs/DESIGN.md §8 defaults). Conservative half-widths of an adult at about
  * the 95th percentile (approximate anthropometric figures: upper-arm circumference ~0.37 m ->
  * radius ~0.059 m; forearm ~0.31 m -> ~0.049 m; chest depth ~0.28 m -> half 0.14 m, chest
  * breadth ~0.34 m -> half 0.17 m; head length ~0.21 m -> half 0.105 m), rounded up to cover
@@ -38,7 +38,7 @@
 #define R_KEEPOUT FW_R(0.20)
 
 /* LAT_THR = 0.1 s: three missed frames at a 30 Hz tracker, and the command expiry of the
- * Franka driver (DESIGN 10). It is part of the reaction time T_r in S_p (safety_sp.c). */
+ * Franka driver (docs/DESIGN.md §10). It is part of the reaction time T_r in S_p (safety_sp.c). */
 #define LAT_THR_US INT64_C(100000)
 #define FUTURE_TOL_US INT64_C(5000)
 /* A bone that changes by more than 0.10 m between valid frames is a tracking glitch (limb

@@ -14,7 +14,7 @@
  *   - the L4 "diagonal" along the kinematic segment from joint 4 to the wrist centre (the
  *     envelope's forearm capsule is offset from it by 0.0825 m), so that the kinematic skeleton
  *     L1..L7, F is everywhere at least SAFETY_PROXY_SKELETON_DEPTH_M = 0.06 m inside a proxy;
- *   - the Franka hand (the standard tool, DESIGN 5), a capsule across the gripper width in L7
+ *   - the Franka hand (the standard tool, docs/DESIGN.md §5), a capsule across the gripper width in L7
  *     coordinates: the hand frame is the flange rotated by -45 deg about z, so the hand's y axis
  *     is (sin 45, cos 45, 0) in L7; the capsule spans +-0.06 m along it at z = 0.107 + 0.045 m
  *     with radius 0.075 m, which covers the hand body (about 0.20 x 0.07 x 0.07 m) and the

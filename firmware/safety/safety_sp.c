@@ -1,6 +1,6 @@
 /*
  * safety_sp.c - ISO/TS 15066 protective separation distance for speed and separation
- * monitoring (DESIGN 8, beyond the thesis' fixed radii):
+ * monitoring (docs/DESIGN.md §8, beyond the thesis' fixed radii):
  *
  *   S_p = v_h (T_r + T_s) + v_r T_r + S_s + C + Z_d + Z_r
  *   T_s = T_s0 + v_r / a_stop,   S_s = v_r^2 / (2 a_stop)     (constant deceleration a_stop)

@@ -2,7 +2,7 @@
  * safety_sup_cfg.c - supervisor parameters (SI) -> the integer configuration (um, ticks), its
  * validation, and the metre -> micrometre conversions used at the supervisor's input.
  *
- * Defaults (DESIGN 8, Table 4.1 and our choices):
+ * Defaults (docs/DESIGN.md §8, Table 4.1 and our choices):
  *   r_stop 0.25 m (SAFETY_R_STOP_DEFAULT_M), r_release 0.28 m, release dwell 0.05 s
  *                                                                   (Table 4.1, §6.1.5)
  *   r_caution 0.40 m: the caution band starts 0.15 m outside the stop band, i.e. about 0.1 s
@@ -14,7 +14,7 @@
  *   t_fault_clear 0.1 s = LAT_THR (§2.5.3: "integrity restored for T_stale");
  *   fault_ack_required false (data faults clear by themselves, as in §2.5.1); a cell that wants
  *     a latched FAULT sets it;
- *   hold_policy FREEZE (the conservative one; scenarios choose RESHAPE, DESIGN 8);
+ *   hold_policy FREEZE (the conservative one; scenarios choose RESHAPE, docs/DESIGN.md §8);
  *   caution_speed_min 0.3, posture gains 1.0 (track), 1.5 (caution, hold with RESHAPE).
  */
 #include "safety.h"

@@ -1,5 +1,5 @@
 /*
- * safety_supervisor.c - the one supervisor state machine (§2.5, §4.4; DESIGN 8 and 12.3-12.4).
+ * safety_supervisor.c - the one supervisor state machine (§2.5, §4.4; docs/DESIGN.md §8 and §12.3-12.4).
  *
  * A pure function (next, out) = f(state, in, cfg) over integer micrometres and ticks. Each tick:
  *   1. fault conditions (priority FAULT > HOLD > CAUTION > TRACK): bad data (any upstream
@@ -7,11 +7,11 @@
  *      log, lost target, IK failure, a second consecutive overrun;
  *   2. the bands, with r_stop_eff = max(r_stop, S_p) and the release radius kept the same
  *      distance above it, r_release_eff = max(r_release, r_stop_eff + (r_release - r_stop)):
- *        stop     d <= r_stop_eff           (entered on this very sample: no dwell, DESIGN 12.4)
+ *        stop     d <= r_stop_eff           (entered on this very sample: no dwell, docs/DESIGN.md §12.4)
  *        clear    d >= r_release_eff
  *        caution  d <  r_caution,   caution clear  d > r_caution + h
  *                 (SSM CONTINUOUS: r_caution_eff from the controller instead of r_caution: the
- *                 separation below which the task speed is limited, DESIGN 13)
+ *                 separation below which the task speed is limited, docs/DESIGN.md §13)
  *   3. the transition of the current mode (switch on the enum, table of per-mode outputs):
  *        any      -> FAULT     fault condition                                    (cause)
  *        INIT     -> HOLD      first clean tick                                   INIT_DONE/STOP
@@ -37,14 +37,14 @@
  * FAULT release: a FAULT is a hold (task disabled, no reshaping: the data cannot be trusted).
  * It clears into HOLD once the inputs have been clean for T_fault_clear (default LAT_THR, as
  * §2.5.3 asks "integrity restored for T_stale"), and if configured only after an operator ack;
- * HOLD then applies the normal release conditions (DESIGN 3: "released only after a clean tick
+ * HOLD then applies the normal release conditions (docs/DESIGN.md §3: "released only after a clean tick
  * and the normal release conditions").
  */
 #include "safety.h"
 
 #include "fw_fault.h"
 
-#define OVERRUNS_TO_FAULT 2u /* DESIGN 3: two consecutive overruns -> FAULT */
+#define OVERRUNS_TO_FAULT 2u /* docs/DESIGN.md §3: two consecutive overruns -> FAULT */
 
 typedef enum { SPEED_ZERO = 0, SPEED_ONE, SPEED_CAUTION, SPEED_RAMP } speed_kind_t;
 typedef enum { GAIN_ZERO = 0, GAIN_TRACK, GAIN_CAUTION, GAIN_HOLD, GAIN_RAMP } gain_kind_t;

@@ -1,5 +1,5 @@
 /*
- * safety_tick.c - the safety chain of one control tick, in the order of §2.3.5 / DESIGN 3:
+ * safety_tick.c - the safety chain of one control tick, in the order of §2.3.5 / docs/DESIGN.md §3:
  *
  *   robot state check -> FK -> human frame (validate, align, capsules, hold-last-good)
  *   -> proxies in W -> distances -> conditioning -> S_p -> supervisor -> repulsion bias
@@ -19,7 +19,7 @@ void safety_cfg_default(safety_cfg_t *cfg, fw_real dt)
     }
     cfg->dt = dt;
     cfg->T_W_B = fw_tf_identity();
-    cfg->T_W_B.p = fw_v3(FW_R(0.0), FW_R(0.0), FW_R(0.75)); /* base on the tabletop (DESIGN 9) */
+    cfg->T_W_B.p = fw_v3(FW_R(0.0), FW_R(0.0), FW_R(0.75)); /* base on the tabletop (docs/DESIGN.md §9) */
     cfg->sp_enabled = true;
     cfg->dq_abs_max_scale = FW_R(1.5); /* |dq| beyond 1.5 x the datasheet limit is not real */
     cfg->q_tol = FW_R(0.05);           /* [rad] beyond the joint limits is not real either */

@@ -1,5 +1,5 @@
 /*
- * traj.h - TCP time laws (DESIGN section 7, thesis §3.4): the LSPB with pause/resume on one
+ * traj.h - TCP time laws (docs/DESIGN.md §7, thesis §3.4): the LSPB with pause/resume on one
  * progress variable s in [0, 1] (§3.4.2), the distance-shaped vector field with its terminal
  * logic (§6.1.1, §2.4.5), and the task-space caps and rate/jerk limiter (§3.4.3).
  *
@@ -27,7 +27,7 @@
  * while held restarts from the current reference pose (s restarts at 0 on the new segment, so
  * the pose is continuous).
  *
- * Time scaling (DESIGN 13, continuous SSM; traj_scale.c, traj_speed.c). traj_lspb_step_scaled
+ * Time scaling (docs/DESIGN.md §13, continuous SSM; traj_scale.c, traj_speed.c). traj_lspb_step_scaled
  * runs the progress on a scaled clock: sdot <= k sdot_ref, k in [0, 1] a level requested every
  * tick (in steps of 1/TRAJ_SCALE_LEVELS, rounded down), sdot_ref the planned rate (the peak
  * rate of the move's plan, traj_lspb_rate_ref). Every change of the cap is a speed change on
@@ -102,7 +102,7 @@ fw_status_t traj_path_twist(const traj_path_t *path, fw_real sdot, fw_vec3_t *v_
 
 /* ============================ LSPB building blocks (traj_plan.c) ============================ */
 
-/* Bounds and period of the LSPB (§3.4.2; DESIGN section 5 lists the Panda's Cartesian limits). */
+/* Bounds and period of the LSPB (§3.4.2; docs/DESIGN.md §5 lists the Panda's Cartesian limits). */
 typedef struct {
     fw_real dt;        /* control period [s], TRAJ_DT_MIN_S..TRAJ_DT_MAX_S (1e-3 or 5e-3) */
     fw_real v_max;     /* translational speed bound [m/s] (> 0) */
@@ -293,7 +293,7 @@ fw_status_t traj_lspb_step(traj_lspb_t *lspb, bool pause_requested, traj_lspb_ou
 /* The same tick without the pose and twist (about a tenth of the work of traj_lspb_step):
  * exactly the s, sdot, sddot and phase traj_lspb_step would give. */
 fw_status_t traj_lspb_advance(traj_lspb_t *lspb, bool pause_requested, traj_lspb_sample_t *out);
-/* One tick on the time-scaled clock k in [0, 1] (DESIGN 13, continuous SSM): traj_lspb_step
+/* One tick on the time-scaled clock k in [0, 1] (docs/DESIGN.md §13, continuous SSM): traj_lspb_step
  * is this with k = 1, bit for bit. See "Time scaling" at the top of this file. k is a level
  * like pause_requested; k = 0 is a pause. FW_ERR_NANINF for a non-finite k and FW_ERR_ARG for
  * k outside [0, 1]: the tick still runs, with k = 0 (NaN) or k clamped into [0, 1]. */

@@ -1,5 +1,5 @@
 /*
- * traj_scale.c - the LSPB on a time-scaled clock (DESIGN 13, continuous SSM): the progress rate
+ * traj_scale.c - the LSPB on a time-scaled clock (docs/DESIGN.md §13, continuous SSM): the progress rate
  * is capped at k times the planned rate (the peak rate of the move's plan, traj_lspb_rate_ref),
  * k in [0, 1] requested every tick, and every change of the cap is a jerk-limited speed change
  * within the move's sddot_max and sdddot_max (traj_speed.c).

@@ -1,5 +1,5 @@
 /*
- * traj_speed.c - stops (pause, §3.4.2) and speed changes (time scaling, DESIGN 13) of the LSPB
+ * traj_speed.c - stops (pause, §3.4.2) and speed changes (time scaling, docs/DESIGN.md §13) of the LSPB
  * on the integer grid of traj_plan.c.
  *
  * Units. A stop or a speed change first refines the plan's quanta by a power of two K

@@ -1,4 +1,4 @@
-/* tests/ctrl/test_ctrl_ssm.c - continuous speed and separation monitoring (DESIGN 13, issue 19):
+/* tests/ctrl/test_ctrl_ssm.c - continuous speed and separation monitoring (docs/DESIGN.md §13, issue 19):
  * the speed bound of ctrl_ssm.c in closed form, k as the tightest bound over the person's
  * volumes, and closed loop S4 / S2 with the synthetic person at 1 ms and 5 ms: the supervisor
  * and the bound agree (CAUTION exactly where k < 1, TRACK always k = 1), never motion in the

@@ -1,5 +1,5 @@
 /* tests/ctrl/test_ctrl_timing.c - the static tick budget, the overrun policy and the stream
- * timeouts, asserted on the mock clock in whole ticks (DESIGN section 3; never wall time). */
+ * timeouts, asserted on the mock clock in whole ticks (docs/DESIGN.md §3; never wall time). */
 #include "ctrl_loop.h"
 
 #define BUDGET_1MS 600000u /* beta T_c = 0.6 x 1 ms at the mock's 1e9 cycles/s */

@@ -125,7 +125,7 @@ static void test_projector_annihilates_the_task_at_singular_configurations(void 
     print_message("singular q: worst ||J N||_F %.3g, ||N^2 - N||_F %.3g\n", st.jn, st.idem);
 }
 
-/* N = I - J#_lambda J: the thesis' projector, not exact when lambda > 0 (DESIGN 12.2). */
+/* N = I - J#_lambda J: the thesis' projector, not exact when lambda > 0 (docs/DESIGN.md §12.2). */
 static void thesis_projector(const ik_svd_t *s, const fw_mat_t *J, fw_real lambda, fw_mat_t *N)
 {
     fw_mat_t Jp, P;

@@ -2,7 +2,7 @@
  * every shape m, n in 1..7: Gaussian, rank-deficient, repeated singular values, wide dynamic
  * range, column/row-graded and zero matrices, overall scales 1e-8 .. 1e3 (double build only).
  *
- * Acceptance (DESIGN section 6, issue 3):
+ * Acceptance (docs/DESIGN.md §6, issue 3):
  *   |s_i - s_i_ref| <= 1e-12 max(s_0, tiny)     ||U S V^T - A||_F <= 1e-12 ||A||_F
  *   ||U^T U - I||_F <= 1e-12, ||V^T V - I||_F <= 1e-12, s sorted descending, no FW_ERR_NOCONV.
  * Graded matrices G = B D (kappa(B) < 30, D spanning 10 decades) are also checked for high

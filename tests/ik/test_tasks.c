@@ -1,6 +1,6 @@
 /* tests/ik/test_tasks.c - the three primary tasks of ik_step: the orientation-only lock of
  * §3.3.6 (attitude held, translation free; the lock twist), the translational 3x7 task (only the
- * linear rows matter) and the indicators of DESIGN section 6 (kappa, Yoshikawa w, rho, lambda,
+ * linear rows matter) and the indicators of docs/DESIGN.md §6 (kappa, Yoshikawa w, rho, lambda,
  * m_u, rank) at regular and singular configurations.
  *
  * Float bounds (stated): Yoshikawa w within 2e-5 relative of a long-double determinant; kappa

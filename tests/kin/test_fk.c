@@ -1,4 +1,4 @@
-/* tests/kin/test_fk.c - forward kinematics: the reference poses of DESIGN section 5, the
+/* tests/kin/test_fk.c - forward kinematics: the reference poses of docs/DESIGN.md §5, the
  * modified-DH chain against an independent composition, the tool transform, bad input. */
 #include "kin_test_util.h"
 
@@ -37,7 +37,7 @@ static void test_design_reference_configuration_gives_the_published_position(voi
     const kin_cfg_t cfg = kin_cfg_default();
     kin_frames_t f;
     assert_int_equal(kin_fk(&cfg, q, &f), FW_OK);
-    /* DESIGN section 5 gives 6 decimals. */
+    /* docs/DESIGN.md §5 gives 6 decimals. */
     assert_close(f.T_B_F.p.v[0], 0.473724, 5e-7);
     assert_close(f.T_B_F.p.v[1], 0.0, TOL(1e-12, 1e-6));
     assert_close(f.T_B_F.p.v[2], 0.515513, 5e-7);

@@ -1,4 +1,4 @@
-/* tests/safety/test_condition.c - distance conditioning (§2.3.4 with DESIGN 12.4): the
+/* tests/safety/test_condition.c - distance conditioning (§2.3.4 with docs/DESIGN.md §12.4): the
  * conditioned distance is never above the raw one (so a stop is never delayed), follows a
  * falling distance on the same sample, rejects short upward spikes, rises no faster than
  * v_rise_max, and restarts safely after invalid input. The filter only takes minima and adds

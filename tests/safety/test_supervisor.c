@@ -64,7 +64,7 @@ static void test_default_config_converts_times_to_whole_ticks(void **state)
     (void)state;
     fixture_t f;
     fx_init(&f, SAFETY_HOLD_FREEZE, false);
-    /* Table 4.1 / DESIGN 8 at T_c = 1 ms */
+    /* Table 4.1 / docs/DESIGN.md §8 at T_c = 1 ms */
     assert_int_equal(f.cfg.r_stop_um, 250000);
     assert_int_equal(f.cfg.r_release_um, 280000);
     assert_int_equal(f.cfg.r_caution_um, 400000);
@@ -161,7 +161,7 @@ static void test_stop_is_entered_on_the_first_sample_at_the_stop_radius(void **s
     /* one tick from 1 m straight to r_stop + 1 um: caution (not stop), task still on */
     assert_int_equal(tick(&f, 250001), SAFETY_MODE_CAUTION);
     assert_true(f.out.task_enabled);
-    /* the very first sample at r_stop: HOLD, task off, no dwell (DESIGN 12.4) */
+    /* the very first sample at r_stop: HOLD, task off, no dwell (docs/DESIGN.md §12.4) */
     assert_int_equal(tick(&f, 250000), SAFETY_MODE_HOLD);
     assert_int_equal(f.out.cause, SAFETY_CAUSE_STOP);
     assert_false(f.out.task_enabled);

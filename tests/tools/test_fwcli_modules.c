@@ -1,5 +1,5 @@
 /* tests/tools/test_fwcli_modules.c - fwcli svd, dls, lspb, distance and supervisor end to end
- * (DESIGN section 11): answers checked against independent arithmetic done here, and bad lines
+ * (docs/DESIGN.md §11): answers checked against independent arithmetic done here, and bad lines
  * answered with {"error": ...} while the session goes on. */
 #include "fwcli_run.h"
 

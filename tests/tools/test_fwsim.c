@@ -94,7 +94,7 @@ static double num(const cJSON *o, const char *key)
 
 /* Issue 19 acceptance on S4 (the trace of make run): continuous SSM stops at most once per
  * approach that enters the stop band and never in one that stays in the caution band; HOLD
- * lasts no longer than the separation is below the release radius plus T_release (DESIGN 8
+ * lasts no longer than the separation is below the release radius plus T_release (docs/DESIGN.md §8
  * releases after T_release at or beyond r_release; the literal "stop band + T_release" is
  * printed beside it: it also contains the rise from r_stop to r_release); it completes at least 10 % earlier than stop_only; its minimum true clearance
  * is no smaller than stop_only's minus 1 cm. */

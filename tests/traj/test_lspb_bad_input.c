@@ -1,5 +1,5 @@
 /* tests/traj/test_lspb_bad_input.c - bad input to the LSPB gives an error status and a
- * defined no-motion result, never NaN (DESIGN section 4, house rules):
+ * defined no-motion result, never NaN (docs/DESIGN.md §4, house rules):
  *   zero / negative bound, dt out of range, negative D or theta  -> FW_ERR_ARG, INVALID
  *   NaN / Inf bound, D, theta or goal pose                       -> FW_ERR_NANINF, INVALID
  *   goal rotation not orthonormal                                 -> FW_ERR_ARG, INVALID

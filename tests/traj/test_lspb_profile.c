@@ -378,7 +378,7 @@ static void test_extreme_moves_still_land_exactly_with_and_without_pauses(void *
     }
 }
 
-/* Same inputs, same bits (DESIGN section 3, determinism). */
+/* Same inputs, same bits (docs/DESIGN.md §3, determinism). */
 static void test_two_runs_give_bit_identical_samples(void **state)
 {
     (void)state;

@@ -1,4 +1,4 @@
-/* tests/traj/test_lspb_scale.c - the LSPB on a time-scaled clock (DESIGN 13, continuous SSM):
+/* tests/traj/test_lspb_scale.c - the LSPB on a time-scaled clock (docs/DESIGN.md §13, continuous SSM):
  * with any profile of k in [0, 1] the pose is the planned path's pose for the same s, bit for
  * bit; sddot and its change stay within the move's bounds; s never decreases; the move ends
  * exactly on the goal (s == 1, the unscaled end pose bits); k = 0 holds s bit for bit; a lower

@@ -1,4 +1,4 @@
-"""spy: every LCM channel with its rate, count and last decoded message (DESIGN.md section 10).
+"""spy: every LCM channel with its rate, count and last decoded message (docs/DESIGN.md §10).
 
     python -m spy [--log FILE | --lcm-url URL] [--once] [--json] [--pause] ...
 

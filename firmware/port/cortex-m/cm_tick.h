@@ -15,7 +15,7 @@
 
 #include "fw_status.h"
 
-/* Control rate: T_c = 1 ms (DESIGN section 3, Franka FCI); -DCM_CONTROL_RATE_HZ=200 gives the
+/* Control rate: T_c = 1 ms (docs/DESIGN.md §3, Franka FCI); -DCM_CONTROL_RATE_HZ=200 gives the
  * thesis' 5 ms. Must divide MPS2_SYSCLK_HZ (cm_systick_init refuses it otherwise). */
 #ifndef CM_CONTROL_RATE_HZ
 #define CM_CONTROL_RATE_HZ 1000u

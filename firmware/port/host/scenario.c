@@ -100,7 +100,7 @@ static const cfg_key_t KEYS[] = {
     BOOL("safety", "fault_ack_required", ctrl.safety.sup.fault_ack_required),
     ENUM("safety", "hold_policy", ctrl.safety.sup.hold_policy, HOLDS),
     BOOL("safety", "sp_enabled", ctrl.safety.sp_enabled),
-    /* continuous (default): the speed follows the separation (DESIGN 13); stop_only: stop-and-go */
+    /* continuous (default): the speed follows the separation (docs/DESIGN.md §13); stop_only: stop-and-go */
     ENUM("safety", "ssm", ctrl.safety.sup.ssm, SSMS),
     REAL("safety", "v_human_mps", ctrl.safety.sp.v_h, 0.0, 5.0),
     REAL("safety", "t_reaction_s", ctrl.safety.sp.T_r, 0.0, 2.0),
