@@ -43,6 +43,10 @@ extern "C" {
  * (safety_sup_params_t.r_stop) and S_p (safety_sp_cfg_t.r_stop), which safety_init requires
  * equal. */
 #define SAFETY_R_STOP_DEFAULT_M FW_R(0.25)
+/* The stop-go guard [s] (§8.2's chattering objective; the campaign's no-chatter oracle: at most
+ * two stops in any 1 s): a stop that comes within this long of the previous one is released
+ * only after this long of clearance, so no three stops fit in any window of this length. */
+#define SAFETY_T_RESTART_DEFAULT_S FW_R(1.0)
 /* Distance reported when there is nothing to measure against (no person in the cell) [m]. */
 #define SAFETY_D_FAR FW_R(100.0)
 /* Claims about the default proxy table, checked by tests/safety/test_proxies.c: every point of
@@ -397,6 +401,8 @@ typedef struct {
     fw_real t_caution;    /* caution release dwell [s] */
     fw_real t_rec;        /* recovery ramp duration [s] */
     fw_real t_fault_clear; /* clean inputs needed to leave FAULT [s] */
+    fw_real t_restart;    /* stop-go guard [s]: a stop within this long of the previous stop
+                             is released only after this long of clearance (0: off) */
     bool fault_ack_required; /* FAULT also needs an ack rising edge on a clean tick */
     safety_hold_policy_t hold_policy;
     fw_real caution_speed_min; /* speed_scale at the stop radius inside the caution band [-] */
@@ -411,6 +417,7 @@ typedef struct {
 typedef struct {
     int32_t r_stop_um, r_release_um, r_caution_um, h_caution_um; /* [um] */
     uint32_t t_release_ticks, t_caution_ticks, t_rec_ticks, t_fault_clear_ticks; /* [ticks] >= 1 */
+    uint32_t t_restart_ticks; /* stop-go guard window and its release dwell [ticks], 0: off */
     bool fault_ack_required;
     safety_hold_policy_t hold_policy;
     fw_real caution_speed_min, gain_track, gain_caution, gain_hold; /* [-] */
@@ -439,6 +446,10 @@ typedef struct {
     uint32_t caution_run;       /* consecutive ticks in mode at d > r_caution + h, clean */
     uint32_t clean_run;         /* consecutive ticks without a fault condition */
     uint32_t overrun_run;       /* consecutive overrun ticks */
+    uint32_t since_stop;        /* ticks since the last stop (a moving mode -> HOLD or FAULT),
+                                   saturating; UINT32_MAX before the first */
+    bool restart_guard;         /* the current stop came within t_restart of the previous one:
+                                   HOLD releases after max(t_release, t_restart) */
     bool acked;                 /* ack rising edge seen on a clean tick in this FAULT */
     bool ack_prev;              /* ack input of the previous tick */
     uint32_t transitions;       /* count, saturating */

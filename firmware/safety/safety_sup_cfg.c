@@ -38,6 +38,7 @@ void safety_sup_params_default(safety_sup_params_t *p, fw_real dt)
     p->t_caution = FW_R(0.10);
     p->t_rec = FW_R(0.5);
     p->t_fault_clear = FW_R(0.1);
+    p->t_restart = SAFETY_T_RESTART_DEFAULT_S;
     p->fault_ack_required = false;
     p->hold_policy = SAFETY_HOLD_FREEZE;
     p->caution_speed_min = FW_R(0.3);
@@ -140,6 +141,7 @@ fw_status_t safety_sup_cfg_make(const safety_sup_params_t *p, safety_sup_cfg_t *
     cfg->t_caution_ticks = 0u;
     cfg->t_rec_ticks = 0u;
     cfg->t_fault_clear_ticks = 0u;
+    cfg->t_restart_ticks = 0u;
     cfg->fault_ack_required = p->fault_ack_required;
     cfg->hold_policy = p->hold_policy;
     cfg->caution_speed_min = p->caution_speed_min;
@@ -157,7 +159,9 @@ fw_status_t safety_sup_cfg_make(const safety_sup_params_t *p, safety_sup_cfg_t *
                     ticks_of(p->t_release, p->dt, &c.t_release_ticks) &&
                     ticks_of(p->t_caution, p->dt, &c.t_caution_ticks) &&
                     ticks_of(p->t_rec, p->dt, &c.t_rec_ticks) &&
-                    ticks_of(p->t_fault_clear, p->dt, &c.t_fault_clear_ticks);
+                    ticks_of(p->t_fault_clear, p->dt, &c.t_fault_clear_ticks) &&
+                    (fw_isfinite(p->t_restart) && (p->t_restart >= FW_R(0.0))) &&
+                    ((p->t_restart == FW_R(0.0)) || ticks_of(p->t_restart, p->dt, &c.t_restart_ticks));
     if (!ok || (safety_sup_cfg_check(&c) != FW_OK)) {
         return FW_ERR_ARG;
     }

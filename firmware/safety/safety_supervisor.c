@@ -18,6 +18,9 @@
  *        TRACK    -> HOLD      stop;  TRACK -> CAUTION  caution                   STOP/CAUTION_ENTER
  *        CAUTION  -> HOLD      stop;  CAUTION -> TRACK  caution clear for T_caution ticks
  *        HOLD     -> RECOVERY  clear for T_release consecutive ticks in HOLD      RELEASE
+ *                              (stop-go guard: for t_restart when this stop came within
+ *                              t_restart of the previous stop; a stop = a task mode left
+ *                              for HOLD or FAULT)
  *        RECOVERY -> HOLD      stop, or no longer clear (the ramp is aborted)     STOP/RECOVERY_ABORT
  *                              (SSM CONTINUOUS: stop only; above the stop band the
  *                              controller's speed bound keeps the motion safe)
@@ -75,6 +78,8 @@ void safety_sup_state_init(safety_sup_state_t *s)
     s->caution_run = 0u;
     s->clean_run = 0u;
     s->overrun_run = 0u;
+    s->since_stop = UINT32_MAX;
+    s->restart_guard = false;
     s->acked = false;
     s->ack_prev = false;
     s->transitions = 0u;
@@ -135,6 +140,14 @@ static bands_t bands_of(const safety_sup_cfg_t *cfg, const safety_sup_in_t *in)
     return b;
 }
 
+/* HOLD's release dwell [ticks]: T_release, or the stop-go guard's t_restart when this stop
+ * came within t_restart of the previous one (see safety_sup_step). */
+static uint32_t release_dwell(const safety_sup_cfg_t *cfg, const safety_sup_state_t *s)
+{
+    return (s->restart_guard && (cfg->t_restart_ticks > cfg->t_release_ticks)) ? cfg->t_restart_ticks
+                                                                                : cfg->t_release_ticks;
+}
+
 /* The transition of mode `from` on a clean tick (no fault condition). */
 static safety_mode_t transition(const safety_sup_cfg_t *cfg, const safety_sup_state_t *s,
                                 const safety_sup_state_t *n, const bands_t *b, safety_cause_t *why)
@@ -168,7 +181,7 @@ static safety_mode_t transition(const safety_sup_cfg_t *cfg, const safety_sup_st
         }
         break;
     case SAFETY_MODE_HOLD:
-        if (!b->stop && (n->release_run >= cfg->t_release_ticks)) {
+        if (!b->stop && (n->release_run >= release_dwell(cfg, s))) {
             to = SAFETY_MODE_RECOVERY;
             *why = SAFETY_CAUSE_RELEASE;
         }
@@ -335,6 +348,19 @@ fw_status_t safety_sup_step(const safety_sup_cfg_t *cfg, const safety_sup_state_
         }
     } else {
         to = transition(cfg, s, &n, &b, &why);
+    }
+    /* The stop-go guard (§8.2, no chatter): a stop is a task mode (TRACK, CAUTION, RECOVERY)
+     * left for HOLD or FAULT.
+     * One within t_restart ticks of the previous stop keeps HOLD for t_restart of clearance, so
+     * motion resumes at least t_restart after it and no three stops fall in t_restart ticks. */
+    const bool stop_entry = (to != from) && MODE_TABLE[from].task &&
+                            ((to == SAFETY_MODE_HOLD) || (to == SAFETY_MODE_FAULT));
+    if (stop_entry) {
+        n.restart_guard = (s->since_stop < cfg->t_restart_ticks);
+        n.since_stop = 0u;
+    } else {
+        n.since_stop = sat_inc(s->since_stop);
+        n.restart_guard = s->restart_guard && !((from == SAFETY_MODE_HOLD) && (to == SAFETY_MODE_RECOVERY));
     }
     if (to != from) {
         n.mode = to;

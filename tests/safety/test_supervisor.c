@@ -243,6 +243,62 @@ static void test_recovery_is_aborted_below_r_release_and_at_the_stop_radius(void
     assert_int_equal(f.out.cause, SAFETY_CAUSE_STOP);
 }
 
+/* The stop-go guard (§8.2, no chatter): the first stop releases after T_release; a stop within
+ * t_restart (1 s) of the previous one only after t_restart of clearance, whether it came through
+ * the stop band or a data fault; a stop t_restart after the previous one is plain again; with t_restart = 0
+ * three stops fit in 1 s (what the guard prevents). */
+static void stop_and_release_after(fixture_t *f, uint32_t dwell)
+{
+    assert_int_equal(tick(f, 200000), SAFETY_MODE_HOLD);
+    assert_int_equal(f->out.cause, SAFETY_CAUSE_STOP);
+    run(f, FAR, dwell - 1u);
+    assert_int_equal(f->out.mode, SAFETY_MODE_HOLD);
+    assert_int_equal(tick(f, FAR), SAFETY_MODE_RECOVERY);
+}
+
+static void test_a_stop_soon_after_the_previous_one_is_released_only_after_t_restart(void **state)
+{
+    (void)state;
+    fixture_t f;
+    fx_init(&f, SAFETY_HOLD_FREEZE, false);
+    assert_int_equal(f.cfg.t_restart_ticks, 1000u); /* 1 s at 1 ms */
+    to_track(&f);
+    stop_and_release_after(&f, f.cfg.t_release_ticks);  /* first stop: T_release */
+    run(&f, FAR, 20u);
+    stop_and_release_after(&f, f.cfg.t_restart_ticks);  /* 70 ticks later: t_restart */
+    run(&f, FAR, f.cfg.t_rec_ticks);
+    assert_int_equal(f.out.mode, SAFETY_MODE_TRACK);
+    /* that stop's own dwell was t_restart: the next stop is plain again */
+    stop_and_release_after(&f, f.cfg.t_release_ticks);
+    run(&f, FAR, 20u);
+    /* a data fault is a stop too: RECOVERY -> FAULT (stale) -> HOLD, released after t_restart */
+    f.in.data_cause = SAFETY_CAUSE_STALE;
+    assert_int_equal(tick(&f, FAR), SAFETY_MODE_FAULT);
+    f.in.data_cause = SAFETY_CAUSE_NONE;
+    run(&f, FAR, f.cfg.t_fault_clear_ticks);
+    assert_int_equal(f.out.mode, SAFETY_MODE_HOLD);
+    run(&f, FAR, f.cfg.t_restart_ticks - 1u);
+    assert_int_equal(f.out.mode, SAFETY_MODE_HOLD);
+    assert_int_equal(tick(&f, FAR), SAFETY_MODE_RECOVERY);
+
+    /* guard off: three stops within 0.2 s */
+    safety_sup_params_t p;
+    safety_sup_params_default(&p, FW_R(0.001));
+    p.t_restart = FW_R(0.0);
+    assert_int_equal(safety_sup_cfg_make(&p, &f.cfg), FW_OK);
+    assert_int_equal(f.cfg.t_restart_ticks, 0u);
+    safety_sup_state_init(&f.st);
+    to_track(&f);
+    for (int i = 0; i < 3; i++) {
+        stop_and_release_after(&f, f.cfg.t_release_ticks);
+    }
+    /* a negative or non-finite t_restart is refused */
+    p.t_restart = FW_R(-0.1);
+    assert_int_equal(safety_sup_cfg_make(&p, &f.cfg), FW_ERR_ARG);
+    p.t_restart = FW_R(NAN);
+    assert_int_equal(safety_sup_cfg_make(&p, &f.cfg), FW_ERR_ARG);
+}
+
 static void test_caution_band_has_strict_thresholds_hysteresis_and_dwell(void **state)
 {
     (void)state;
@@ -489,6 +545,7 @@ int main(void)
         cmocka_unit_test(test_release_needs_exactly_t_release_ticks_at_or_above_r_release),
         cmocka_unit_test(test_recovery_ramp_is_a_septic_from_0_to_1_in_t_rec_ticks),
         cmocka_unit_test(test_recovery_is_aborted_below_r_release_and_at_the_stop_radius),
+        cmocka_unit_test(test_a_stop_soon_after_the_previous_one_is_released_only_after_t_restart),
         cmocka_unit_test(test_caution_band_has_strict_thresholds_hysteresis_and_dwell),
         cmocka_unit_test(test_caution_speed_falls_smoothly_from_1_to_the_minimum_at_the_stop_radius),
         cmocka_unit_test(test_every_fault_condition_gives_fault_with_its_cause_on_the_same_tick),

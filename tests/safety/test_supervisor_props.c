@@ -14,7 +14,11 @@
  *     max(1, its dwell) ticks (computed here by Floyd-Warshall on the graph);
  *  6. outputs are in range: speed_scale in [0,1] and 0 unless task_enabled, task_enabled only in
  *     TRACK/CAUTION/RECOVERY, posture_gain >= 0 and 0 in FAULT;
- *  7. with ack required, FAULT -> HOLD only after an ack rising edge on a clean tick.
+ *  7. with ack required, FAULT -> HOLD only after an ack rising edge on a clean tick;
+ *  8. the stop-go guard: a stop (TRACK, CAUTION or RECOVERY -> HOLD or FAULT) within
+ *     t_restart ticks of the previous stop is released (HOLD -> RECOVERY) only after
+ *     max(T_release, t_restart) ticks of clearance, so no three stops lie within t_restart
+ *     ticks (t_restart > 0).
  * A failing sequence is printed (seed, configuration, the last ticks) before the test fails.
  * The supervisor is integer logic, so the float build checks the same things exactly. */
 #include "test_support.h"
@@ -46,9 +50,10 @@ static void dump_and_fail(const seq_t *s, int idx, int k, const char *what)
     const safety_sup_cfg_t *c = &s->cfg;
     printf("FAILING SEQUENCE %d at tick %d: %s\n", idx, k, what);
     printf("  cfg: r_stop %d r_release %d r_caution %d h %d um; T_release %u T_caution %u T_rec %u "
-           "T_fault_clear %u ticks; ack_required %d policy %d\n",
+           "T_fault_clear %u t_restart %u ticks; ack_required %d policy %d\n",
            c->r_stop_um, c->r_release_um, c->r_caution_um, c->h_caution_um, c->t_release_ticks,
-           c->t_caution_ticks, c->t_rec_ticks, c->t_fault_clear_ticks, c->fault_ack_required,
+           c->t_caution_ticks, c->t_rec_ticks, c->t_fault_clear_ticks, c->t_restart_ticks,
+           c->fault_ack_required,
            (int)c->hold_policy);
     const int k0 = (k > 40) ? k - 40 : 0;
     for (int j = k0; j <= k && j < s->len; j++) {
@@ -149,6 +154,7 @@ static void random_cfg(test_rng_t *r, safety_sup_cfg_t *c)
         c->t_caution_ticks = (uint32_t)rnd_i(r, 1, 25);
         c->t_rec_ticks = (uint32_t)rnd_i(r, 1, 40);
         c->t_fault_clear_ticks = (uint32_t)rnd_i(r, 1, 25);
+        c->t_restart_ticks = test_rng_below(r, 4u) ? (uint32_t)rnd_i(r, 1, 120) : 0u;
     }
     c->fault_ack_required = test_rng_below(r, 3u) == 0u;
     c->hold_policy = test_rng_below(r, 2u) ? SAFETY_HOLD_RESHAPE : SAFETY_HOLD_FREEZE;
@@ -247,6 +253,8 @@ static void run_and_check(seq_t *s, int idx, uint64_t *transitions, uint64_t *ho
     int ack_ok = 0;          /* an ack rising edge on a clean tick since the last fault */
     bool ack_prev = false;
     uint32_t overrun_run = 0u;
+    int64_t stop_at[2] = {-1000000, -1000000}; /* ticks of the last two stops (newest first) */
+    bool guarded = false;                      /* the newest stop came within t_restart */
     for (int k = 0; k < s->len; k++) {
         const tick_in_t *t = &s->in[k];
         safety_sup_in_t in = {t->d, t->r_in, t->cause, t->target, t->ik, t->overrun, t->internal, t->ack, 0 /* r_caution_eff_um: unused with ssm = stop_only */};
@@ -312,6 +320,23 @@ static void run_and_check(seq_t *s, int idx, uint64_t *transitions, uint64_t *ho
             if (mode == SAFETY_MODE_HOLD && o->mode == SAFETY_MODE_RECOVERY &&
                 clear_run < (int)c->t_release_ticks) {
                 dump_and_fail(s, idx, k, "HOLD -> RECOVERY without T_release of clearance");
+            }
+            /* 8. the stop-go guard */
+            const bool task_mode = (mode == SAFETY_MODE_TRACK) || (mode == SAFETY_MODE_CAUTION) ||
+                                   (mode == SAFETY_MODE_RECOVERY);
+            if (task_mode && (o->mode == SAFETY_MODE_HOLD || o->mode == SAFETY_MODE_FAULT)) {
+                if (c->t_restart_ticks > 0u && (k - stop_at[1]) <= (int64_t)c->t_restart_ticks) {
+                    dump_and_fail(s, idx, k, "three stops within t_restart ticks");
+                }
+                guarded = (k - stop_at[0]) < (int64_t)c->t_restart_ticks;
+                stop_at[1] = stop_at[0];
+                stop_at[0] = k;
+            }
+            if (mode == SAFETY_MODE_HOLD && o->mode == SAFETY_MODE_RECOVERY) {
+                if (guarded && clear_run < (int)c->t_restart_ticks) {
+                    dump_and_fail(s, idx, k, "a stop soon after another released before t_restart");
+                }
+                guarded = false;
             }
             /* 7. ack */
             if (mode == SAFETY_MODE_FAULT && c->fault_ack_required && !ack_ok) {

@@ -9,7 +9,7 @@
  *             "d_min":[per tick, m], "valid":[per tick]}
  *            -> {"mode":[names], "task_enabled":[bools], "speed_scale":[numbers]}, one per tick.
  *            d_min is the conditioned distance; times in s; missing cfg keys (and a missing cfg)
- *            take the firmware defaults; "t_rec" and "t_fault_clear" are accepted too. A null in
+ *            take the firmware defaults; "t_rec", "t_fault_clear" and "t_restart" are accepted too. A null in
  *            d_min is a non-finite sample and "valid": false an invalid one: both are FAULT
  *            inputs (causes "nonfinite" and "frame_invalid"). "valid" may be omitted (all valid)
  *            and may hold booleans or 0/1. Sequences of any length are streamed through cJSON's
@@ -63,7 +63,7 @@ fwcli_status_t fwcli_cmd_distance(const cJSON *in, cJSON *out, fwcli_err_t *err)
 static fwcli_status_t read_sup_cfg(const cJSON *in, safety_sup_cfg_t *cfg, fwcli_err_t *err)
 {
     static const char *const keys[] = {"dt", "r_stop", "r_release", "t_release", "r_caution",
-                                       "h_caution", "t_caution", "t_rec", "t_fault_clear", NULL};
+                                       "h_caution", "t_caution", "t_rec", "t_fault_clear", "t_restart", NULL};
     safety_sup_params_t p;
     safety_sup_params_default(&p, FW_R(0.001));
     const cJSON *c = cJSON_GetObjectItemCaseSensitive(in, "cfg");
@@ -80,7 +80,8 @@ static fwcli_status_t read_sup_cfg(const cJSON *in, safety_sup_cfg_t *cfg, fwcli
             (json_get_real_opt(c, "h_caution", &p.h_caution, err) != FWCLI_OK) ||
             (json_get_real_opt(c, "t_caution", &p.t_caution, err) != FWCLI_OK) ||
             (json_get_real_opt(c, "t_rec", &p.t_rec, err) != FWCLI_OK) ||
-            (json_get_real_opt(c, "t_fault_clear", &p.t_fault_clear, err) != FWCLI_OK)) {
+            (json_get_real_opt(c, "t_fault_clear", &p.t_fault_clear, err) != FWCLI_OK) ||
+            (json_get_real_opt(c, "t_restart", &p.t_restart, err) != FWCLI_OK)) {
             return FWCLI_ERR;
         }
     }

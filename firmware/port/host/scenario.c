@@ -97,6 +97,7 @@ static const cfg_key_t KEYS[] = {
     REAL("safety", "t_caution_s", ctrl.safety.sup.t_caution, 0.0, 10.0),
     REAL("safety", "t_recovery_s", ctrl.safety.sup.t_rec, 0.0, 10.0),
     REAL("safety", "t_fault_clear_s", ctrl.safety.sup.t_fault_clear, 0.0, 60.0),
+    REAL("safety", "t_restart_s", ctrl.safety.sup.t_restart, 0.0, 60.0),
     BOOL("safety", "fault_ack_required", ctrl.safety.sup.fault_ack_required),
     ENUM("safety", "hold_policy", ctrl.safety.sup.hold_policy, HOLDS),
     BOOL("safety", "sp_enabled", ctrl.safety.sp_enabled),
