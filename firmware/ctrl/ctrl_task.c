@@ -113,10 +113,17 @@ static fw_status_t lspb_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_t
         }
         return st;
     }
-    /* v = v_ff + K_p (p(s) - p), w = w_ff + K_w log(R(s) R^T)   (Table 6.6 position loop) */
+    /* v = v_ff + K_p (p(s) - p), w = w_ff + K_w log(R(s) R^T)   (Table 6.6 position loop).
+     * The loop closes only while the gate is open: with the gate closed (HOLD, FAULT) the
+     * twist is the pause's own feed-forward alone, so a pose error left by a joint-space stop
+     * (hold-last-safe in FAULT) is not pulled back while the robot must hold (issue 13
+     * campaign, seed 136: 0.03 m/s of TCP motion in HOLD toward the old path point with the
+     * person 0.15 m away); it is corrected once the task runs again. */
+    const fw_real k_p = gate->task_enabled ? cfg->k_pos : FW_R(0.0);
+    const fw_real k_w = gate->task_enabled ? cfg->k_rot : FW_R(0.0);
     for (uint32_t i = 0u; i < 3u; i++) {
-        raw[i] = out.v_B.v[i] + cfg->k_pos * e[i];
-        raw[i + 3u] = out.w_B.v[i] + cfg->k_rot * e[i + 3u];
+        raw[i] = out.v_B.v[i] + k_p * e[i];
+        raw[i + 3u] = out.w_B.v[i] + k_w * e[i + 3u];
     }
     const fw_real d_goal = fw_v3_norm(fw_v3_sub(c->T_B_goal.p, T->p));
     /* Completion (Table 6.6): at s = 1, inside the acceptance sphere for dwell + final hold. */
