@@ -48,3 +48,20 @@ ifneq ($(FW_FULL),)
 HOST_EXTRA += $(FWCAMPAIGN_BIN)
 endif
 host-all: $(FWCAMPAIGN_BIN)
+
+# ---- the campaign on Dask (campaign/, Python in the venv) ----
+CAMPAIGN_N         ?= 30000
+CAMPAIGN_SCHEDULER ?=
+CAMPAIGN_WORKERS   ?=
+CAMPAIGN_ARGS      ?=
+CAMPAIGN_PY         = PYTHONPATH=$(abspath .) MPLBACKEND=Agg $(VENV_PY) -m campaign
+
+.PHONY: campaign campaign-smoke
+campaign: $(FWCAMPAIGN_BIN) $(BUILD)/bin/fwsim $(VENV_STAMP)
+	$(CAMPAIGN_PY) --n $(CAMPAIGN_N) $(if $(CAMPAIGN_SCHEDULER),--scheduler $(CAMPAIGN_SCHEDULER)) \
+	  $(if $(CAMPAIGN_WORKERS),--workers $(CAMPAIGN_WORKERS)) --work $(abspath $(BUILD))/campaign $(CAMPAIGN_ARGS)
+
+# CI: 200 episodes, every one inside the assumption free of violations (exit 1 otherwise)
+campaign-smoke: $(FWCAMPAIGN_BIN) $(VENV_STAMP)
+	$(CAMPAIGN_PY) --n 200 --chunk 50 --no-progress --check-inside --out $(abspath $(BUILD))/campaign-smoke \
+	  --work $(abspath $(BUILD))/campaign $(CAMPAIGN_ARGS)

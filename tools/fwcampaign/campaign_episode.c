@@ -62,14 +62,14 @@ static double dist3(const double a[3], const double b[3])
     return sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-/* Peak speed [m/s] of any true joint during approach a alone, sampled every 1 ms. (The
+/* Peak speed [m/s] of any true joint during approach a alone, sampled every 2 ms. (The
  * elbow of a two-link arm near full reach moves faster than the wrist it follows.) */
 static double approach_peak_speed(const episode_t *ep, const approach_t *a)
 {
     episode_t one = *ep;
     one.n_approaches = 1u;
     one.ap[0] = *a;
-    const double dt = 1e-3;
+    const double dt = 2e-3;
     const double t_end = a->t0_s + 2.0 * a->d_move_s + a->d_hold_s + dt;
     double prev[PERSON_NUM_JOINTS][3], cur[PERSON_NUM_JOINTS][3];
     person_pose_W(&one, a->t0_s - dt, prev);

@@ -283,13 +283,23 @@ void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
         const double c = truth_->clearance(1e9).d;
         r_.clearance_at_stop.push_back(c);
         stop_times_.push_back(tk.t);
-        size_t n_in = 0;
-        for (double ts : stop_times_) {
-            n_in += (tk.t - ts < 1.0) ? 1u : 0u;
+        // the sensor's own state at the stop: the newest clean frame older than LAT_THR
+        // (a stop the stale stream explains), recorded to tell sensor-driven chatter apart
+        const bool stale = (last_frame_capture_ < 0.0) || (tk.t - last_frame_capture_ > p_.lat_thr);
+        stop_stale_.push_back(stale);
+        r_.stops_stale += stale ? 1 : 0;
+        size_t n_in = 0, n_stale = 0;
+        for (size_t i = 0; i < stop_times_.size(); i++) {
+            if (tk.t - stop_times_[i] < 1.0) {
+                n_in++;
+                n_stale += stop_stale_[i] ? 1u : 0u;
+            }
         }
         if (n_in > 2) {
-            std::snprintf(buf, sizeof buf, "%zu TCP stops within 1 s (at most 2)", n_in);
+            std::snprintf(buf, sizeof buf, "%zu TCP stops within 1 s (at most 2); %zu of them with the skeleton stream "
+                          "older than LAT_THR", n_in, n_stale);
             violation(4, tk.k, tk.t, buf);
+            r_.chatter_stale = r_.chatter_stale || (n_stale > 0);
         }
     }
     // O3 resumes: the motion began after the last resting tick t_rest; the dwell of
@@ -373,7 +383,7 @@ void Oracles::o6(const campaign_tick_t &tk)
         dq_abs_max = std::max(dq_abs_max, a);
         decel = decel && (a <= std::fabs(dq_prev_[static_cast<size_t>(i)]) + 1e-9);
     }
-    if (r_.fault_ticks_to_decel < 0.0 && decel) {
+    if (r_.fault_ticks_to_decel < 0.0 && decel && (fault_requires_stop_ || ep_.fault == FAULT_OVERRUN_SINGLE)) {
         r_.fault_ticks_to_decel = static_cast<double>(tk.k - fault_k_);
     }
     if (!fault_requires_stop_) {

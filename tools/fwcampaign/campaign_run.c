@@ -66,6 +66,7 @@ int campaign_run_begin(campaign_run_t *r, const episode_t *ep, const settings_t 
     if (rc != 0) {
         return -1;
     }
+    r->ep.scenario = r->sc.ctrl.scenario; /* as run (a --set scenario.id wins) */
     r->ep.period_s = (double)r->sc.ctrl.dt;
     r->ep.duration_s = (double)r->sc.duration_s;
     const char *why = NULL;

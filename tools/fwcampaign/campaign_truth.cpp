@@ -11,6 +11,41 @@ namespace campaign {
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
+namespace {
+// Distance between segments p0-p1 and q0-q1 [m] (closest points by clamped parameters, the
+// standard construction: Ericson, Real-Time Collision Detection, 5.1.9). Used only as a lower
+// bound for pruning: a cylinder lies inside the capsule of its axis and radius.
+double segment_distance(const Vector3d &p0, const Vector3d &p1, const Vector3d &q0, const Vector3d &q1)
+{
+    const Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+    const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+    double s = 0.0, t = 0.0;
+    if (a <= 1e-18 && e <= 1e-18) {
+        return r.norm();
+    }
+    if (a <= 1e-18) {
+        t = std::clamp(f / e, 0.0, 1.0);
+    } else {
+        const double c = d1.dot(r);
+        if (e <= 1e-18) {
+            s = std::clamp(-c / a, 0.0, 1.0);
+        } else {
+            const double b = d1.dot(d2), den = a * e - b * b;
+            s = (den > 1e-18) ? std::clamp((b * f - c * e) / den, 0.0, 1.0) : 0.0;
+            t = (b * s + f) / e;
+            if (t < 0.0) {
+                t = 0.0;
+                s = std::clamp(-c / a, 0.0, 1.0);
+            } else if (t > 1.0) {
+                t = 1.0;
+                s = std::clamp((b - c) / a, 0.0, 1.0);
+            }
+        }
+    }
+    return ((p0 + s * d1) - (q0 + t * d2)).norm();
+}
+} // namespace
+
 bool Truth::init(const std::string &urdf_path, const std::string &cell_path, const Isometry3d &T_W_B,
                  const Isometry3d &T_F_T, std::string *err)
 {
@@ -32,6 +67,8 @@ bool Truth::init(const std::string &urdf_path, const std::string &cell_path, con
             Shape sh;
             sh.link = static_cast<int>(l);
             sh.T_L_S = s.T_L_S;
+            sh.radius = s.radius;
+            sh.half_length = (s.kind == hostsim::CollisionShape::kSphere) ? 0.0 : 0.5 * s.length;
             sh.convex = (s.kind == hostsim::CollisionShape::kSphere)
                             ? hostsim::Convex::sphere(Vector3d::Zero(), s.radius)
                             : hostsim::Convex::cylinder(Isometry3d::Identity(), s.radius, s.length);
@@ -59,6 +96,9 @@ void Truth::pose_robot(const std::array<double, kJoints> &q)
         const Isometry3d T = T_W_L_[static_cast<size_t>(s.link)] * s.T_L_S;
         s.convex.T_W_S = T;
         s.convex.center_W = T.translation();
+        const Vector3d half = s.half_length * T.linear().col(2); // URDF/FCL: cylinder along z
+        s.axis_a_W = T.translation() - half;
+        s.axis_b_W = T.translation() + half;
     }
 }
 
@@ -103,9 +143,16 @@ Clearance Truth::clearance(double cutoff) const
     double lb_min = 1e9;
     const size_t n_parts = part_caps_.size();
     for (size_t s = 0; s < shapes_.size(); s++) {
-        const hostsim::Convex &a = shapes_[s].convex;
+        const Shape &sh = shapes_[s];
+        const hostsim::Convex &a = sh.convex;
         for (size_t h = 0; h < n_parts; h++) {
-            const double lower = (a.center_W - part_centre_[h]).norm() - a.bound_radius - part_bound_[h];
+            // bounding spheres, then the shape's axis segment (a point for a sphere) against
+            // the part's core segment: a lower bound of the pair's distance either way
+            double lower = (a.center_W - part_centre_[h]).norm() - a.bound_radius - part_bound_[h];
+            if (lower < cutoff) {
+                const hostsim::PartCapsule &pc = part_caps_[h];
+                lower = segment_distance(sh.axis_a_W, sh.axis_b_W, pc.a_W, pc.b_W) - sh.radius - pc.radius;
+            }
             lb_min = std::min(lb_min, lower);
             if (lower < cutoff && n < pairs.size()) {
                 pairs[n++] = {lower, static_cast<int>(s), static_cast<int>(h)};
@@ -184,11 +231,14 @@ double Truth::robot_speed_max(double dt) const
     if (!have_prev_) {
         return 0.0;
     }
+    std::array<double, 16> w{}; // [rad/s] per link
+    for (size_t l = 0; l < T_W_L_.size() && l < w.size(); l++) {
+        w[l] = rotation_angle(T_W_L_[l].linear() * T_W_L_prev_[l].linear().transpose()) / dt;
+    }
     double v = 0.0;
     for (const Shape &s : shapes_) {
         const size_t l = static_cast<size_t>(s.link);
-        const double w = rotation_angle(T_W_L_[l].linear() * T_W_L_prev_[l].linear().transpose()) / dt;
-        v = std::max(v, (s.convex.center_W - s.c_prev).norm() / dt + w * s.convex.bound_radius);
+        v = std::max(v, (s.convex.center_W - s.c_prev).norm() / dt + w[std::min(l, w.size() - 1)] * s.convex.bound_radius);
     }
     return v;
 }

@@ -4,8 +4,10 @@
 // mannequin parts and data/cell.json radii), distances by hostsim's FCL truth
 // (hostsim/truth_distance.cpp, shape_distance).
 //
-// Broad phase (exact, conservative): each robot shape and body part has a bounding sphere;
-// lower(pair) = |c1 - c2| - R1 - R2 <= the pair's true distance. clearance(cutoff) returns
+// Broad phase (exact, conservative): each robot shape and body part has a bounding sphere,
+// lower(pair) = |c1 - c2| - R1 - R2 <= the pair's true distance; a pair that passes gets the
+// tighter bound of the shape's axis segment (a point for a sphere: exact) against the part's
+// core segment, minus both radii (a cylinder lies inside the capsule of its axis and radius). clearance(cutoff) returns
 // the global minimum exactly when any pair's lower bound is below `cutoff` (pairs evaluated in
 // increasing lower bound until the bound reaches the best so far: the brute-force minimum,
 // tested), else the smallest lower bound with exact = false (then the true clearance is at
@@ -73,6 +75,9 @@ private:
         hostsim::Convex convex;              // posed in W
         Eigen::Isometry3d T_L_S;             // shape frame in its link
         Eigen::Vector3d c_prev = Eigen::Vector3d::Zero();
+        double radius = 0.0;                 // [m] sphere / cylinder radius
+        double half_length = 0.0;            // [m] cylinder half length (sphere: 0)
+        Eigen::Vector3d axis_a_W = Eigen::Vector3d::Zero(), axis_b_W = Eigen::Vector3d::Zero(); // [m, W]
     };
     hostsim::RobotModel model_;
     hostsim::CellConfig cell_;

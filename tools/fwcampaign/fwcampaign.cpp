@@ -147,6 +147,7 @@ int main(int argc, char **argv)
     uint64_t a = 0, b = 0;
     bool have_seeds = false;
     bool joint_caps_off = false; // --break campaign.joint_caps=off
+    bool robot_timeout_off = false; // --break campaign.robot_timeout=off
     const bool no_oracles = std::getenv("FWCAMPAIGN_NO_ORACLES") != nullptr; // cost split (bench only)
     const bool debug_ticks = std::getenv("FWCAMPAIGN_TICKS") != nullptr; // per-tick CSV on stderr (diagnosis)
     static settings_t user, broken, firmware;
@@ -184,6 +185,8 @@ int main(int argc, char **argv)
         } else if ((v = value("--break")) != nullptr) {
             if (std::strcmp(v, "campaign.joint_caps=off") == 0) {
                 joint_caps_off = true;
+            } else if (std::strcmp(v, "campaign.robot_timeout=off") == 0) {
+                robot_timeout_off = true;
             } else if (settings_put_assignment(&broken, v, err) != 0) {
                 std::fprintf(stderr, "fwcampaign: --break: %s\n", err);
                 return 2;
@@ -254,6 +257,9 @@ int main(int argc, char **argv)
                 g_run.sc.ctrl.ddq_stop[i] = FW_R(1000.0);
             }
             g_run.sc.ctrl.ik.step_max = FW_R(0.5);
+        }
+        if (robot_timeout_off) {
+            g_run.sc.ctrl.robot_timeout_ticks = 0xFFFFFFFFu; // a lost robot stream never faults
         }
         const fw_scenario_t &ref = g_ref.sc;
         const Eigen::Isometry3d T_W_B = to_iso(ref.ctrl.T_W_B);
@@ -329,7 +335,8 @@ int main(int argc, char **argv)
         }
         line += "],\"completed\":" + std::string(completed ? "true" : "false") +
                 ",\"t_complete_s\":" + (completed ? num(t_complete) : std::string("null")) +
-                ",\"stops\":" + std::to_string(r.stops) +
+                ",\"stops\":" + std::to_string(r.stops) + ",\"stops_stale\":" + std::to_string(r.stops_stale) +
+                ",\"o4_stale_stream\":" + std::string(r.chatter_stale ? "true" : "false") +
                 ",\"stops_per_approach\":" + num(static_cast<double>(r.stops) / ep_run.n_approaches) +
                 ",\"time_in_hold_s\":" + num(t_hold) + ",\"d_true_min_m\":" + num(r.d_true_min) +
                 ",\"clearance_at_stop_m\":" + num_list(r.clearance_at_stop) + ",\"time_to_stop_s\":" + num_list(r.time_to_stop) +
