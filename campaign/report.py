@@ -93,7 +93,7 @@ def summarize(episodes: list[dict], settings: dict | None = None, overlays=(), b
         "outside": len(groups["outside"]),
         "episodes_with_violation": {g: sum(1 for e in es if e["n_violations"]) for g, es in groups.items()},
         "violations_per_oracle": per_oracle,
-        "o4_inside_with_stale_stream": sum(1 for e in o4 if e.get("o4_stale_stream")),
+        "o4_inside_after_sensor_fault": sum(1 for e in o4 if e.get("o4_sensor_fault")),
         "per_fault": faults,
         "productivity": {g: productivity(es) for g, es in groups.items()},
         "per_scenario": per_scenario,
@@ -131,7 +131,8 @@ def write_markdown(path: Path, s: dict, meta: dict) -> None:
     for o in ORACLES:
         L.append(f"| {o} | {ORACLE_TEXT[o]} | {s['violations_per_oracle']['inside'][o]} | {s['violations_per_oracle']['outside'][o]} |")
     L.append("")
-    L.append(f"O4 inside with a stale-stream stop in the window (sensor-driven stop-go): {s['o4_inside_with_stale_stream']}")
+    L.append(f"O4 inside with a stop after a sensor fault in the window (stale stream, invalid or NaN frame: "
+             f"sensor-driven stop-go): {s['o4_inside_after_sensor_fault']} of {s['violations_per_oracle']['inside']['O4']}")
     L.append("")
     L.append("## Per fault class")
     L.append("")

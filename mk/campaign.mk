@@ -65,3 +65,8 @@ campaign: $(FWCAMPAIGN_BIN) $(BUILD)/bin/fwsim $(VENV_STAMP)
 campaign-smoke: $(FWCAMPAIGN_BIN) $(VENV_STAMP)
 	$(CAMPAIGN_PY) --n 200 --chunk 50 --no-progress --check-inside --out $(abspath $(BUILD))/campaign-smoke \
 	  --work $(abspath $(BUILD))/campaign $(CAMPAIGN_ARGS)
+
+# make test: the campaign's pytest suite (generator, truth, broken configurations, Dask)
+ifneq ($(FW_FULL),)
+EXTRA_TEST_SCRIPTS += tests/campaign/run_pytest.sh
+endif

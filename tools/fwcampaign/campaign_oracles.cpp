@@ -140,6 +140,9 @@ void Oracles::feed(const campaign_tick_t &tk)
         frames_.push_back({tk.frame_t_capture, tk.t});
         last_frame_capture_ = tk.frame_t_capture;
     }
+    if ((tk.frame && !tk.frame_clean) || last_frame_capture_ < 0.0 || tk.t - last_frame_capture_ > p_.lat_thr) {
+        t_sensor_fault_ = tk.t;
+    }
     if (p_.scenario <= 4u) {
         o3(tk, v_tcp);
     }
@@ -283,11 +286,12 @@ void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
         const double c = truth_->clearance(1e9).d;
         r_.clearance_at_stop.push_back(c);
         stop_times_.push_back(tk.t);
-        // the sensor's own state at the stop: the newest clean frame older than LAT_THR
-        // (a stop the stale stream explains), recorded to tell sensor-driven chatter apart
-        const bool stale = (last_frame_capture_ < 0.0) || (tk.t - last_frame_capture_ > p_.lat_thr);
+        // the sensor's own state before the stop: within the last 0.3 s the newest clean
+        // frame was older than LAT_THR, or a frame came flagged invalid or with a NaN joint (a
+        // stop the sensor explains), recorded to tell sensor-driven stop-go apart
+        const bool stale = (tk.t - t_sensor_fault_ < 0.3);
         stop_stale_.push_back(stale);
-        r_.stops_stale += stale ? 1 : 0;
+        r_.stops_sensor_fault += stale ? 1 : 0;
         size_t n_in = 0, n_stale = 0;
         for (size_t i = 0; i < stop_times_.size(); i++) {
             if (tk.t - stop_times_[i] < 1.0) {
@@ -296,10 +300,10 @@ void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
             }
         }
         if (n_in > 2) {
-            std::snprintf(buf, sizeof buf, "%zu TCP stops within 1 s (at most 2); %zu of them with the skeleton stream "
-                          "older than LAT_THR", n_in, n_stale);
+            std::snprintf(buf, sizeof buf, "%zu TCP stops within 1 s (at most 2); %zu of them after a sensor fault "
+                          "(stream older than LAT_THR, invalid or NaN frame)", n_in, n_stale);
             violation(4, tk.k, tk.t, buf);
-            r_.chatter_stale = r_.chatter_stale || (n_stale > 0);
+            r_.chatter_sensor_fault = r_.chatter_sensor_fault || (n_stale > 0);
         }
     }
     // O3 resumes: the motion began after the last resting tick t_rest; the dwell of

@@ -64,8 +64,8 @@ struct EpisodeResult {
     double d_true_min = 1e9;               // [m] (exact below the cutoff; else a lower bound)
     double person_speed_max = 0.0;         // [m/s] fastest true joint
     int stops = 0;                         // TCP stops (S1-S4)
-    int stops_stale = 0;                   // of them, with the newest clean frame older than LAT_THR
-    bool chatter_stale = false;            // an O4 window held a stale-stream stop
+    int stops_sensor_fault = 0;            // of them, within 0.3 s after a sensor fault (stale, invalid, NaN)
+    bool chatter_sensor_fault = false;     // an O4 window held such a stop
     std::vector<double> clearance_at_stop; // [m] true clearance when each stop came to rest
     std::vector<double> time_to_stop;      // [s] from clearance < S_p (approaching) to rest
     double fault_ticks_to_decel = -1.0;    // [ticks] onset -> first decelerating command (-1: n/a)
@@ -113,6 +113,7 @@ private:
     // O3 / O4
     bool tcp_moving_ = false, tcp_rest_ = true;
     double t_rest_ = 0.0; // [s] last tick the TCP rested
+    double t_sensor_fault_ = -1e9; // [s] last tick with a stale stream or a bad frame
     std::vector<double> stop_times_;
     std::vector<bool> stop_stale_;
     struct Frame { double t_capture, t_deliver; };

@@ -140,12 +140,70 @@ campaign::OracleParams oracle_params(const fw_scenario_t &sc)
 
 campaign_run_t g_run, g_ref; // large: static storage
 
+// --check-truth N: N seeded configurations (joints uniform inside the URDF limits, the person
+// of a random episode at a random time, moved toward the robot), the broad phase's result at
+// several cutoffs against the brute-force minimum over every pair. One JSON line; exit 1 on
+// a mismatch.
+int check_truth_main(const std::string &urdf, const std::string &cell, int n)
+{
+    campaign::Truth truth;
+    std::string e;
+    Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
+    T_W_B.translation() = Eigen::Vector3d(0.0, 0.0, 0.75);
+    if (!truth.init(urdf, cell, T_W_B, Eigen::Isometry3d::Identity(), &e)) {
+        std::fprintf(stderr, "fwcampaign: ground truth: %s\n", e.c_str());
+        return 2;
+    }
+    campaign_rng_t rng = {UINT64_C(0xC0FFEE)};
+    int mismatches = 0, exact = 0, contacts = 0;
+    double max_diff = 0.0;
+    const double cutoffs[4] = {0.0, 0.2, 0.5, 1e9};
+    for (int i = 0; i < n; i++) {
+        std::array<double, campaign::kJoints> q{};
+        for (int j = 0; j < campaign::kJoints; j++) {
+            const hostsim::JointModel &jm = truth.model().joints[static_cast<size_t>(j)];
+            q[static_cast<size_t>(j)] = campaign_rng_uniform(&rng, jm.q_min, jm.q_max);
+        }
+        episode_t ep;
+        episode_generate(campaign_rng_next(&rng), &ep);
+        ep.stand_W[0] = campaign_rng_uniform(&rng, -0.3, 0.8);
+        ep.stand_W[1] = campaign_rng_uniform(&rng, -0.8, -0.2);
+        double p[campaign::kPersonJoints][3];
+        person_pose_W(&ep, campaign_rng_uniform(&rng, 0.0, ep.duration_s), p);
+        truth.begin_episode();
+        truth.pose_robot(q);
+        truth.pose_person(p);
+        const campaign::Clearance bf = truth.brute_force();
+        contacts += (bf.d <= 0.0) ? 1 : 0;
+        for (double cut : cutoffs) {
+            const campaign::Clearance c = truth.clearance(cut);
+            // below the cutoff: exact and equal bit for bit; else: not exact and a lower bound (to the
+            // 1e-9 m the closed-form bound and FCL may differ by in rounding) of at least the cutoff
+            const bool ok = (bf.d < cut) ? (c.exact && c.d == bf.d) : (!c.exact && c.d <= bf.d + 1e-9 && c.d >= std::min(cut, bf.d) - 1e-9);
+            if (c.exact) {
+                exact++;
+                max_diff = std::max(max_diff, std::fabs(c.d - bf.d));
+            }
+            if (!ok) {
+                if (mismatches++ < 5) {
+                    std::fprintf(stderr, "fwcampaign: check-truth config %d cutoff %g: broad phase %.17g (exact %d), brute force %.17g\n",
+                                 i, cut, c.d, c.exact ? 1 : 0, bf.d);
+                }
+            }
+        }
+    }
+    std::printf("{\"configs\":%d,\"exact_results\":%d,\"contacts\":%d,\"max_abs_diff_m\":%.3g,\"mismatches\":%d}\n", n, exact,
+                contacts, max_diff, mismatches);
+    return mismatches == 0 ? 0 : 1;
+}
+
 } // namespace
 
 int main(int argc, char **argv)
 {
     uint64_t a = 0, b = 0;
     bool have_seeds = false;
+    int check_truth = 0;         // --check-truth N: broad phase against brute force
     bool joint_caps_off = false; // --break campaign.joint_caps=off
     bool robot_timeout_off = false; // --break campaign.robot_timeout=off
     const bool no_oracles = std::getenv("FWCAMPAIGN_NO_ORACLES") != nullptr; // cost split (bench only)
@@ -201,6 +259,12 @@ int main(int argc, char **argv)
                 std::fprintf(stderr, "fwcampaign: %s\n", err);
                 return 2;
             }
+        } else if ((v = value("--check-truth")) != nullptr) {
+            check_truth = std::atoi(v);
+            if (check_truth <= 0) {
+                std::fprintf(stderr, "fwcampaign: --check-truth N with N > 0\n");
+                return 2;
+            }
         } else if ((v = value("--urdf")) != nullptr) {
             urdf = v;
         } else if ((v = value("--cell")) != nullptr) {
@@ -210,6 +274,9 @@ int main(int argc, char **argv)
             usage(stderr);
             return 2;
         }
+    }
+    if (check_truth > 0) {
+        return check_truth_main(urdf, cell, check_truth);
     }
     if (!have_seeds) {
         std::fprintf(stderr, "fwcampaign: --seeds A:B is required\n");
@@ -335,8 +402,8 @@ int main(int argc, char **argv)
         }
         line += "],\"completed\":" + std::string(completed ? "true" : "false") +
                 ",\"t_complete_s\":" + (completed ? num(t_complete) : std::string("null")) +
-                ",\"stops\":" + std::to_string(r.stops) + ",\"stops_stale\":" + std::to_string(r.stops_stale) +
-                ",\"o4_stale_stream\":" + std::string(r.chatter_stale ? "true" : "false") +
+                ",\"stops\":" + std::to_string(r.stops) + ",\"stops_sensor_fault\":" + std::to_string(r.stops_sensor_fault) +
+                ",\"o4_sensor_fault\":" + std::string(r.chatter_sensor_fault ? "true" : "false") +
                 ",\"stops_per_approach\":" + num(static_cast<double>(r.stops) / ep_run.n_approaches) +
                 ",\"time_in_hold_s\":" + num(t_hold) + ",\"d_true_min_m\":" + num(r.d_true_min) +
                 ",\"clearance_at_stop_m\":" + num_list(r.clearance_at_stop) + ",\"time_to_stop_s\":" + num_list(r.time_to_stop) +
