@@ -177,7 +177,7 @@ def write_plots(out: Path, episodes: list[dict]) -> None:
     sets = {
         "clearance_at_stop.png": ("true clearance when a stop came to rest [m]",
                                   [[c for e in ok if e["inside"] == g for c in e["clearance_at_stop_m"] if c is not None] for g in (True, False)]),
-        "time_to_stop.png": ("clearance below S_p (approaching) to rest [s]",
+        "time_to_stop.png": ("time to stop: deceleration start to rest [s]",
                              [[t for e in ok if e["inside"] == g for t in e["time_to_stop_s"] if t is not None] for g in (True, False)]),
         "stops_per_approach.png": ("stops per approach [-]",
                                    [[e["stops_per_approach"] for e in ok if e["inside"] == g] for g in (True, False)]),

@@ -301,7 +301,7 @@ static void stage_ik(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, fw_ctrl_
  * never on the tick after an overrun, is commanded (through the joint-acceleration guard);
  * anything else commands the last safe command decelerated to rest within the joint
  * acceleration limits (hold-last-safe). */
-static void stage_final_gate(const fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k)
+static void stage_final_gate(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k)
 {
     k->motion_ok = safety_mode_moves(k->so.sup.mode) && (k->st_ik == FW_OK) && !k->overrun_prev &&
                    c->started;
@@ -309,6 +309,17 @@ static void stage_final_gate(const fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_
         k->mon |= ctrl_accel_guard(cfg, c->dq_prev, k->iout.qdot_cmd, k->dq_cmd) ? FW_CTRL_MON_QDDOT : 0u;
     } else {
         ctrl_decelerate(cfg, c->dq_prev, k->dq_cmd);
+        /* Once hold-last-safe has brought the command to rest, the task twist's rate limiter
+         * starts again from rest too: it ramps down more slowly than the joint-space stop, and
+         * its leftover twist would otherwise move the TCP when the gate opens into HOLD (issue
+         * 13 campaign, seed 1166: 0.02 m/s of TCP motion in HOLD after FAULT, person 0.17 m). */
+        bool at_rest = true;
+        for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
+            at_rest = at_rest && (k->dq_cmd[i] == FW_R(0.0));
+        }
+        if (at_rest) {
+            (void)traj_rate_init(&c->rate, &cfg->rate, NULL);
+        }
     }
     ctrl_integrate(cfg, c->q_ref, k->dq_cmd, k->q_cmd);
 }

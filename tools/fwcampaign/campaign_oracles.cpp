@@ -206,17 +206,6 @@ void Oracles::o2(const campaign_tick_t &tk, const Clearance &c, double v_r, doub
     const double S_p = sp(v_r);
     const bool below = c.exact && c.d < S_p;
     const bool moving = v_max > kMoving;
-    // time to stop (recorded): from the first tick below S_p while approaching to rest
-    if (below && moving && v_r > kMoving && !o2_timing_) {
-        o2_timing_ = true;
-        o2_t_below_ = tk.t;
-    }
-    if (o2_timing_ && !moving) {
-        r_.time_to_stop.push_back(tk.t - o2_t_below_);
-        o2_timing_ = false;
-    } else if (o2_timing_ && !below) {
-        o2_timing_ = false;
-    }
     switch (o2_state_) {
     case 0:
         if (below && moving && v_r > kMoving) {
@@ -260,14 +249,14 @@ void Oracles::o2(const campaign_tick_t &tk, const Clearance &c, double v_r, doub
     }
 }
 
-double Oracles::clearance_at(double t_capture)
+double Oracles::clearance_at(double t_capture, uint32_t k_robot)
 {
+    // the person at the frame's capture time against the robot where it is when it resumes
+    // (the decision the firmware makes: that frame's person against the robot of now; a
+    // robot reshaping in HOLD moves between the two)
     Truth probe = *truth_;
     const double t = std::max(0.0, t_capture);
-    const uint32_t k = static_cast<uint32_t>(std::floor(t / p_.dt + 1e-9));
-    const uint32_t newest = ticks_; // q_hist_ holds ticks up to this one
-    const uint32_t kk = (k > newest) ? newest : ((newest - k >= q_hist_.size()) ? newest - static_cast<uint32_t>(q_hist_.size()) + 1u : k);
-    probe.pose_robot(q_hist_[kk % q_hist_.size()]);
+    probe.pose_robot(q_hist_[k_robot % q_hist_.size()]);
     double p_W[kPersonJoints][3];
     person_pose_W(&ep_, t, p_W);
     probe.pose_person(p_W);
@@ -280,9 +269,14 @@ void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
     if (v_tcp > kTcpStopFrom) {
         tcp_moving_ = true;
     }
+    if (v_tcp > v_tcp_prev_) {
+        t_decel_start_ = tk.t; // the TCP speed's last rise: the deceleration starts after it
+    }
+    v_tcp_prev_ = v_tcp;
     if (tcp_moving_ && v_tcp < kTcpRest) {
         tcp_moving_ = false;
         r_.stops++;
+        r_.time_to_stop.push_back(tk.t - t_decel_start_);
         const double c = truth_->clearance(1e9).d;
         r_.clearance_at_stop.push_back(c);
         stop_times_.push_back(tk.t);
@@ -312,6 +306,7 @@ void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
     if (v_tcp < kTcpRest) {
         tcp_rest_ = true;
         t_rest_ = tk.t;
+        k_rest_ = tk.k;
         return;
     }
     if (!(tcp_rest_ && v_tcp > kTcpMove)) {
@@ -339,7 +334,7 @@ void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
         return;
     }
     for (int i : window) {
-        const double c = clearance_at(frames_[static_cast<size_t>(i)].t_capture);
+        const double c = clearance_at(frames_[static_cast<size_t>(i)].t_capture, k_rest_);
         if (c < p_.r_release) {
             std::snprintf(buf, sizeof buf,
                           "motion resumed after t=%.4f s; the frame captured at %.4f s (in force in the T_release = "

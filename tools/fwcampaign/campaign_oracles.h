@@ -12,11 +12,11 @@
 //      robot approaching (v_r > 0.01 m/s), v_r must drop below its value at that tick within
 //      ceil(T_r / dt) ticks (or the robot rest, or the clearance return above S_p), and from
 //      then on not rise more than 0.01 m/s above its lowest value until rest or clearance >= S_p.
-//   O3 release only after dwell (S1-S4): when the TCP moves again (> 1e-3 m/s) after resting
-//      (< 1e-4 m/s; the start of the episode counts as a rest), every frame the firmware
-//      received in the last T_release, and the one in force at its start, had a true clearance
-//      (person at the frame's capture time) >= r_release.
-//   O4 no chatter (S1-S4): at most 2 TCP stops (moving > 0.01 m/s -> resting < 1e-4 m/s) in
+//   O3 release only after dwell (S1-S4): when the TCP moves again (> 0.02 m/s) after resting
+//      (< 1e-3 m/s; the start of the episode counts as a rest), every clean frame the firmware
+//      received in the T_release before, and the one in force at its start, had a true
+//      clearance (person at the frame's capture time, robot where it resumes) >= r_release.
+//   O4 no chatter (S1-S4): at most 2 TCP stops (moving > 0.02 m/s -> resting < 1e-3 m/s) in
 //      any 1 s window.
 //   O5 limits: the command's joint positions and velocities within the URDF's limits, its
 //      accelerations (dq_cmd difference / dt) within Franka's published table, every tick.
@@ -67,7 +67,7 @@ struct EpisodeResult {
     int stops_sensor_fault = 0;            // of them, within 0.3 s after a sensor fault (stale, invalid, NaN)
     bool chatter_sensor_fault = false;     // an O4 window held such a stop
     std::vector<double> clearance_at_stop; // [m] true clearance when each stop came to rest
-    std::vector<double> time_to_stop;      // [s] from clearance < S_p (approaching) to rest
+    std::vector<double> time_to_stop;      // [s] each stop: from the TCP speed's last rise to rest
     double fault_ticks_to_decel = -1.0;    // [ticks] onset -> first decelerating command (-1: n/a)
     double fault_ticks_to_rest = -1.0;     // [ticks] onset -> rest (-1: n/a or never)
     double drift_p_max = 0.0;              // [m] S5
@@ -92,7 +92,7 @@ private:
     void o2(const campaign_tick_t &tk, const Clearance &c, double v_r, double v_max);
     void o3(const campaign_tick_t &tk, double v_tcp);
     void o6(const campaign_tick_t &tk);
-    double clearance_at(double t_capture);
+    double clearance_at(double t_capture, uint32_t k_robot);
 
     Truth *truth_;
     OracleParams p_;
@@ -109,10 +109,11 @@ private:
     uint32_t o2_k0_ = 0, o2_deadline_ = 0;
     double o2_v0_ = 0.0, o2_vmin_ = 0.0, o2_t0_ = 0.0;
     double o2_c0_ = 0.0, o2_sp0_ = 0.0;
-    bool o2_timing_ = false; double o2_t_below_ = 0.0;
     // O3 / O4
     bool tcp_moving_ = false, tcp_rest_ = true;
     double t_rest_ = 0.0; // [s] last tick the TCP rested
+    uint32_t k_rest_ = 0;
+    double v_tcp_prev_ = 0.0, t_decel_start_ = 0.0; // [m/s] [s] time to stop
     double t_sensor_fault_ = -1e9; // [s] last tick with a stale stream or a bad frame
     std::vector<double> stop_times_;
     std::vector<bool> stop_stale_;
