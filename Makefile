@@ -166,11 +166,13 @@ $(BUILD)/bin/urdfgen: $(URDFGEN_SRCS) $(wildcard tools/urdfgen/*.h) lcmtypes/hrc
 
 FWSIM_SRCS := $(sort $(wildcard tools/fwsim/*.c))
 
-$(BUILD)/bin/fwsim: $(FWSIM_SRCS) $(wildcard tools/fwsim/*.h) $(BUILD)/host/libfwport.a $(BUILD)/host/libfw.a
+# fwsim --campaign-seed links the campaign's episode loop (mk/campaign.mk: libcampaign.a)
+$(BUILD)/bin/fwsim: $(FWSIM_SRCS) $(wildcard tools/fwsim/*.h) $(BUILD)/tools/fwcampaign/libcampaign.a \
+                    $(BUILD)/host/libfwport.a $(BUILD)/host/libfw.a
 	@mkdir -p $(@D)
 	@echo "  CC  [tool] $@"
-	$(Q)$(CC) $(TOOL_CFLAGS) -Ifirmware/port/host $(FWSIM_SRCS) $(BUILD)/host/libfwport.a $(BUILD)/host/libfw.a \
-	  $(CJSON_LIBS) $(PORT_LIBS) -lm -o $@
+	$(Q)$(CC) $(TOOL_CFLAGS) -Ifirmware/port/host -Itools/fwcampaign $(FWSIM_SRCS) $(BUILD)/tools/fwcampaign/libcampaign.a \
+	  $(BUILD)/host/libfwport.a $(BUILD)/host/libfw.a $(CJSON_LIBS) $(PORT_LIBS) -lm -o $@
 
 TOOLS := $(if $(FW_FULL),$(if $(FWCLI_SRCS),$(BUILD)/bin/fwcli) $(if $(FWSIM_SRCS),$(BUILD)/bin/fwsim)) \
          $(if $(URDFGEN_SRCS),$(BUILD)/bin/urdfgen)

@@ -158,3 +158,18 @@ def test_dask_scheduler_and_worker_processes_give_the_local_digest(tmp_path):
                     p.wait(timeout=20)
                 except subprocess.TimeoutExpired:
                     p.kill()
+
+
+def test_fwsim_campaign_seed_reproduces_an_episode(tmp_path):
+    fwsim = BUILD / "bin" / "fwsim"
+    csv = tmp_path / "ep.csv"
+    p = subprocess.run([str(fwsim), "--campaign-seed", "3", "--telemetry-csv", str(csv), "--summary-json", "-", "--quiet"],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    summary = json.loads(p.stdout)
+    (e,) = episodes("--seeds", "3:4")
+    assert summary["scenario"] == e["scenario"] and summary["period_s"] == e["period_s"]
+    assert summary["ticks"] == e["ticks"] == len(csv.read_text().splitlines()) - 1
+    bad = subprocess.run([str(fwsim), "--campaign-seed", "3", "--scenario", "data/scenarios/s4.ini"], cwd=ROOT,
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "--campaign-seed" in bad.stderr

@@ -4,6 +4,13 @@
  *
  *   fwsim --scenario FILE [--trace FILE] [--period 0.001] [--duration S] [--summary-json OUT]
  *         [--telemetry-csv OUT] [--ablate posture-only] [--ssm continuous|stop_only] [--quiet]
+ *   fwsim --campaign-seed N [--set KEY=VALUE]... [--overlay FILE]... [--break KEY=VALUE]...
+ *         [--summary-json OUT] [--telemetry-csv OUT] [--quiet]
+ *
+ * --campaign-seed N runs the safety campaign's episode N (tools/fwcampaign: the same generator,
+ * person, sensor effects, fault and loop as build/bin/fwcampaign, and its --set / --overlay /
+ * --break scenario keys) so an episode can be looked at tick by tick; the CSV's d_true is
+ * fwsim's ground truth (sim_truth.c), not the campaign oracles' (FCL).
  *
  * Options by getopt_long: a value follows its option or an '='; names spelled out in full.
  *
@@ -18,6 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "campaign_run.h"
 #include "fwsim_report.h"
 #include "scenario.h"
 #include "sim.h"
@@ -33,6 +41,10 @@ typedef struct {
     int ablate_posture_only;
     int quiet;
     int ssm; /* -1: the scenario's; else safety_ssm_t */
+    int campaign;                 /* --campaign-seed given */
+    unsigned long long campaign_seed;
+    settings_t *user;             /* --set / --overlay */
+    settings_t *broken;           /* --break */
 } options_t;
 
 static void usage(FILE *f)
@@ -40,6 +52,8 @@ static void usage(FILE *f)
     fprintf(f, "usage: fwsim --scenario FILE [--trace FILE] [--period S] [--duration S]\n"
                "             [--summary-json OUT|-] [--telemetry-csv OUT] [--ablate posture-only]\n"
                "             [--ssm continuous|stop_only] [--quiet]\n"
+               "       fwsim --campaign-seed N [--set KEY=VALUE]... [--overlay FILE]... [--break KEY=VALUE]...\n"
+               "             [--summary-json OUT|-] [--telemetry-csv OUT] [--quiet]\n"
                "Runs the firmware closed loop on the kinematic plant (deterministic, no bus) and\n"
                "writes the per-tick telemetry CSV and the run summary JSON.\n");
 }
@@ -65,8 +79,29 @@ static int spelled_out(const char *typed, const char *name)
 }
 
 enum {
-    OPT_HELP = 256, OPT_QUIET, OPT_SCENARIO, OPT_TRACE, OPT_SUMMARY, OPT_CSV, OPT_PERIOD, OPT_DURATION, OPT_ABLATE, OPT_SSM
+    OPT_HELP = 256, OPT_QUIET, OPT_SCENARIO, OPT_TRACE, OPT_SUMMARY, OPT_CSV, OPT_PERIOD, OPT_DURATION, OPT_ABLATE, OPT_SSM,
+    OPT_CAMPAIGN_SEED, OPT_SET, OPT_OVERLAY, OPT_BREAK
 };
+
+/* The text of an --overlay file into the settings. */
+static int overlay(settings_t *s, const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        fprintf(stderr, "fwsim: cannot read %s\n", path);
+        return -1;
+    }
+    static char text[65536];
+    const size_t n = fread(text, 1, sizeof text - 1u, f);
+    fclose(f);
+    text[n] = '\0';
+    char err[SETTINGS_ERR_LEN];
+    if (settings_put_ini(s, path, text, err) != 0) {
+        fprintf(stderr, "fwsim: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
 
 static int parse_args(int argc, char **argv, options_t *o)
 {
@@ -81,10 +116,20 @@ static int parse_args(int argc, char **argv, options_t *o)
         {"duration", required_argument, NULL, OPT_DURATION},
         {"ablate", required_argument, NULL, OPT_ABLATE},
         {"ssm", required_argument, NULL, OPT_SSM},
+        {"campaign-seed", required_argument, NULL, OPT_CAMPAIGN_SEED},
+        {"set", required_argument, NULL, OPT_SET},
+        {"overlay", required_argument, NULL, OPT_OVERLAY},
+        {"break", required_argument, NULL, OPT_BREAK},
         {NULL, 0, NULL, 0},
     };
+    static settings_t user, broken;
+    settings_init(&user);
+    settings_init(&broken);
     memset(o, 0, sizeof *o);
     o->ssm = -1;
+    o->user = &user;
+    o->broken = &broken;
+    char serr[SETTINGS_ERR_LEN];
     optind = 0; /* glibc: start afresh */
     opterr = 0; /* the messages are ours */
     for (;;) {
@@ -151,6 +196,26 @@ static int parse_args(int argc, char **argv, options_t *o)
                 rc = -1;
             }
             break;
+        case OPT_CAMPAIGN_SEED: {
+            char *end = NULL;
+            o->campaign_seed = strtoull(optarg, &end, 10);
+            if (end == optarg || *end != '\0' || optarg[0] == '-') {
+                fprintf(stderr, "fwsim: --campaign-seed must be a non-negative integer, not \"%s\"\n", optarg);
+                rc = -1;
+            }
+            o->campaign = 1;
+            break;
+        }
+        case OPT_SET:
+        case OPT_BREAK:
+            if (settings_put_assignment((c == OPT_SET) ? o->user : o->broken, optarg, serr) != 0) {
+                fprintf(stderr, "fwsim: %s\n", serr);
+                rc = -1;
+            }
+            break;
+        case OPT_OVERLAY:
+            rc = overlay(o->user, optarg);
+            break;
         default:
             rc = -1;
             break;
@@ -158,6 +223,18 @@ static int parse_args(int argc, char **argv, options_t *o)
         if (rc != 0) {
             return -1;
         }
+    }
+    if (o->campaign) {
+        if (o->scenario != NULL || o->trace != NULL || o->period > 0.0 || o->duration > 0.0 || o->ablate_posture_only ||
+            o->ssm >= 0) {
+            fprintf(stderr, "fwsim: --campaign-seed takes the scenario from the episode (--set KEY=VALUE changes it)\n");
+            return -1;
+        }
+        return 0;
+    }
+    if (o->user->n > 0u || o->broken->n > 0u) {
+        fprintf(stderr, "fwsim: --set, --overlay and --break go with --campaign-seed\n");
+        return -1;
     }
     if (optind < argc) {
         fprintf(stderr, "fwsim: unexpected argument \"%s\"\n", argv[optind]);
@@ -204,12 +281,82 @@ static bool true_pose(const fw_scenario_t *sc, const trace_t *tr, double t, fw_v
     return true;
 }
 
+/* --campaign-seed N: the campaign's episode N, tick by tick (telemetry CSV, summary). */
+static int run_campaign_episode(const options_t *o)
+{
+    static campaign_run_t run;
+    static settings_t firmware;
+    char err[SETTINGS_ERR_LEN];
+    firmware = *o->user;
+    if (settings_merge(&firmware, o->broken, err) != 0) {
+        fprintf(stderr, "fwsim: %s\n", err);
+        return 2;
+    }
+    episode_t ep;
+    episode_generate((uint64_t)o->campaign_seed, &ep);
+    if (campaign_run_begin(&run, &ep, &firmware, err) != 0) {
+        fprintf(stderr, "fwsim: campaign episode %llu: %s\n", o->campaign_seed, err);
+        return 2;
+    }
+    FILE *csv = NULL;
+    if (o->csv != NULL && (csv = fopen(o->csv, "w")) == NULL) {
+        fprintf(stderr, "fwsim: cannot write %s\n", o->csv);
+        return 2;
+    }
+    sim_metrics_t m;
+    sim_metrics_init(&m, run.sc.ctrl.dt);
+    sha256_t hash;
+    sha256_init(&hash);
+    fwsim_csv_header(csv, &hash);
+    sim_body_radii_t radii;
+    sim_truth_radii_default(&radii);
+    campaign_tick_t tk;
+    while (campaign_run_tick(&run, &tk)) {
+        fw_vec3_t p_true[SAFETY_NUM_SKEL_JOINTS];
+        fw_real q[FW_CTRL_NJ];
+        for (uint32_t j = 0u; j < SAFETY_NUM_SKEL_JOINTS; j++) {
+            p_true[j] = fw_v3((fw_real)tk.p_true[j][0], (fw_real)tk.p_true[j][1], (fw_real)tk.p_true[j][2]);
+        }
+        for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
+            q[i] = (fw_real)tk.q[i];
+        }
+        fw_real d_true = SAFETY_D_FAR;
+        if (sim_truth_clearance(&radii, &run.sc.ctrl.T_W_B, q, p_true, &d_true) != FW_OK) {
+            d_true = SAFETY_D_FAR;
+        }
+        sim_metrics_add(&m, &run.sc.ctrl, &tk.out.tel);
+        sim_metrics_add_truth(&m, d_true);
+        fwsim_csv_row(csv, &hash, &tk.out.tel, (double)d_true);
+    }
+    if (csv != NULL) {
+        fclose(csv);
+    }
+    char hex[65];
+    sha256_hex(&hash, hex);
+    char name[64];
+    snprintf(name, sizeof name, "campaign-seed-%llu", o->campaign_seed);
+    if (o->summary != NULL && fwsim_write_summary(o->summary, name, &run.sc.ctrl, &m, hex) != 0) {
+        fprintf(stderr, "fwsim: cannot write %s\n", o->summary);
+        return 2;
+    }
+    if (!o->quiet) {
+        fprintf(stderr, "fwsim: campaign episode %llu: S%u period %.3f s fault %s completed=%s holds=%u stops=%u faults=%u "
+                "d_min=%.3f m d_true=%.3f m ticks=%u sha256=%.16s\n",
+                o->campaign_seed, (unsigned)run.ep.scenario, run.ep.period_s, fault_kind_name(run.ep.fault),
+                m.completed ? "yes" : "no", m.n_holds, m.n_stops, m.n_faults, (double)m.d_min, (double)m.d_true_min, m.ticks, hex);
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     options_t o;
     if (parse_args(argc, argv, &o) != 0) {
         usage(stderr);
         return 2;
+    }
+    if (o.campaign) {
+        return run_campaign_episode(&o);
     }
     static fw_scenario_t sc;
     char err[CFG_ERR_LEN];
