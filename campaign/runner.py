@@ -50,9 +50,11 @@ class Spec:
         return a
 
     def key(self) -> str:
-        """A short hash of the spec: chunk files of another spec are never reused."""
+        """A short hash of the spec and of the fwcampaign binary itself: chunk files of another
+        spec or another build are never reused."""
+        binary = hashlib.sha256(Path(self.fwcampaign).read_bytes()).hexdigest()
         text = json.dumps({"settings": self.settings, "overlays": [Path(p).read_text() for p in self.overlays],
-                           "breaks": self.breaks}, sort_keys=True)
+                           "breaks": self.breaks, "fwcampaign_sha256": binary}, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
