@@ -44,6 +44,7 @@ def main(argv=None) -> int:
     ap.add_argument("--work", default=str(REPO / "build" / "campaign"), help="finished chunks (resumable)")
     ap.add_argument("--no-progress", action="store_true")
     ap.add_argument("--check-inside", action="store_true", help="exit 1 on a violation inside the assumption")
+    ap.add_argument("--known", help="JSON of known findings {seed, oracle} that --check-inside reports but lets pass")
     a = ap.parse_args(argv)
     if a.seeds:
         try:
@@ -87,8 +88,24 @@ def main(argv=None) -> int:
     vi = s["episodes_with_violation"]["inside"]
     print(f"campaign: {s['episodes']} episodes ({s['inside']} inside), {vi} inside with a violation, "
           f"{s['episodes_with_violation']['outside']} outside; wall {info.wall_s:.0f} s; digest {dig[:16]}; {out}")
-    if a.check_inside and (vi or s["errors"]):
-        return 1
+    if a.check_inside:
+        known = set()
+        if a.known:
+            known = {(k["seed"], k["oracle"]) for k in json.loads(Path(a.known).read_text())["known"]}
+        found = {(v["seed"], v["oracle"]) for v in s["violating"] if v["inside"]}
+        for e in episodes:
+            if e.get("inside"):
+                found |= {(e["seed"], o) for o, n in e["violations"].items() if n}
+        new = sorted(found - known)
+        for seed, o in sorted(found & known):
+            print(f"campaign: known finding: seed {seed} {o}")
+        for seed, o in sorted(known - found):
+            if seeds.start <= seed < seeds.stop:
+                print(f"campaign: known finding no longer fires: seed {seed} {o}")
+        for seed, o in new:
+            print(f"campaign: NEW violation inside the assumption: seed {seed} {o}")
+        if new or s["errors"]:
+            return 1
     return 0
 
 

@@ -165,7 +165,7 @@ def run(seeds: Iterable[int], settings: dict | None = None, scheduler: str | Non
         else:
             workers = n_workers or os.cpu_count() or 1
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+                                   dashboard_address=":0")  # any free port: never clashes
             client = Client(cluster)
         try:
             info.scheduler = scheduler or "LocalCluster"

@@ -61,9 +61,11 @@ campaign: $(FWCAMPAIGN_BIN) $(BUILD)/bin/fwsim $(VENV_STAMP)
 	$(CAMPAIGN_PY) --n $(CAMPAIGN_N) $(if $(CAMPAIGN_SCHEDULER),--scheduler $(CAMPAIGN_SCHEDULER)) \
 	  $(if $(CAMPAIGN_WORKERS),--workers $(CAMPAIGN_WORKERS)) --work $(abspath $(BUILD))/campaign $(CAMPAIGN_ARGS)
 
-# CI: 200 episodes, every one inside the assumption free of violations (exit 1 otherwise)
+# CI: 200 episodes; exit 1 on a violation inside the assumption that campaign/known_findings.json
+# does not list (the reported findings; a new one fails)
 campaign-smoke: $(FWCAMPAIGN_BIN) $(VENV_STAMP)
-	$(CAMPAIGN_PY) --n 200 --chunk 50 --no-progress --check-inside --out $(abspath $(BUILD))/campaign-smoke \
+	$(CAMPAIGN_PY) --n 200 --chunk 50 --no-progress --check-inside --known campaign/known_findings.json \
+	  --out $(abspath $(BUILD))/campaign-smoke \
 	  --work $(abspath $(BUILD))/campaign $(CAMPAIGN_ARGS)
 
 # make test: the campaign's pytest suite (generator, truth, broken configurations, Dask)
