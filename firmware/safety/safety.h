@@ -43,7 +43,7 @@ extern "C" {
  * (safety_sup_params_t.r_stop) and S_p (safety_sp_cfg_t.r_stop), which safety_init requires
  * equal. */
 #define SAFETY_R_STOP_DEFAULT_M FW_R(0.25)
-/* The stop-go guard [s] (§8.2's chattering objective; the campaign's no-chatter oracle: at most
+/* The stop-go guard [s] (§4.4.8, chatter avoidance; the campaign's no-chatter oracle: at most
  * two stops in any 1 s): a stop that comes within this long of the previous one is released
  * only after this long of clearance, so no three stops fit in any window of this length. */
 #define SAFETY_T_RESTART_DEFAULT_S FW_R(1.0)

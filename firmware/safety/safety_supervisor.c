@@ -349,7 +349,7 @@ fw_status_t safety_sup_step(const safety_sup_cfg_t *cfg, const safety_sup_state_
     } else {
         to = transition(cfg, s, &n, &b, &why);
     }
-    /* The stop-go guard (§8.2, no chatter): a stop is a task mode (TRACK, CAUTION, RECOVERY)
+    /* The stop-go guard (§4.4.8, no chatter): a stop is a task mode (TRACK, CAUTION, RECOVERY)
      * left for HOLD or FAULT.
      * One within t_restart ticks of the previous stop keeps HOLD for t_restart of clearance, so
      * motion resumes at least t_restart after it and no three stops fall in t_restart ticks. */

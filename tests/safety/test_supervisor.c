@@ -243,7 +243,7 @@ static void test_recovery_is_aborted_below_r_release_and_at_the_stop_radius(void
     assert_int_equal(f.out.cause, SAFETY_CAUSE_STOP);
 }
 
-/* The stop-go guard (§8.2, no chatter): the first stop releases after T_release; a stop within
+/* The stop-go guard (§4.4.8, no chatter): the first stop releases after T_release; a stop within
  * t_restart (1 s) of the previous one only after t_restart of clearance, whether it came through
  * the stop band or a data fault; a stop t_restart after the previous one is plain again; with t_restart = 0
  * three stops fit in 1 s (what the guard prevents). */
