@@ -317,8 +317,14 @@ static void stage_final_gate(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k)
         for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
             at_rest = at_rest && (k->dq_cmd[i] == FW_R(0.0));
         }
+        /* ... and so does the LSPB: its pause would otherwise go on braking along the path
+         * the robot no longer follows, and HOLD after FAULT would command that leftover
+         * feed-forward from rest (campaign seed 136: 0.05 m/s of TCP motion in HOLD). */
         if (at_rest) {
             (void)traj_rate_init(&c->rate, &cfg->rate, NULL);
+            if (cfg->task == FW_CTRL_TASK_LSPB) {
+                (void)traj_lspb_halt(&c->lspb);
+            }
         }
     }
     ctrl_integrate(cfg, c->q_ref, k->dq_cmd, k->q_cmd);

@@ -308,6 +308,12 @@ fw_real traj_lspb_rate_ref(const traj_lspb_t *lspb);
  * pose T_B(s), s restarts at 0 and the object holds until the next step without a pause
  * request. FW_ERR_STATE while moving (pause first); on any error the old move is kept. */
 fw_status_t traj_lspb_set_goal(traj_lspb_t *lspb, const fw_tf_t *T_B_goal);
+/* The motion was stopped outside the profile (the controller's joint-space hold-last-safe
+ * brought the command to rest while the profile was still moving or braking): the profile
+ * stops where it is, s held (HOLD, sdot = 0), so a closed gate commands no feed-forward the
+ * robot never followed; the release re-plans the rest from (s, 0) as after a pause. A profile
+ * at rest (HOLD, DONE, not yet moving) or INVALID is left as it is. FW_ERR_ARG for NULL. */
+fw_status_t traj_lspb_halt(traj_lspb_t *lspb);
 /* New bounds (same dt) for the next plan: a resume or a new goal. The schedule being
  * executed is not changed (pause to apply tighter bounds at once). */
 fw_status_t traj_lspb_set_limits(traj_lspb_t *lspb, const traj_lspb_cfg_t *cfg);

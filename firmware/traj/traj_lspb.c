@@ -376,6 +376,28 @@ fw_status_t traj_lspb_set_goal(traj_lspb_t *lspb, const fw_tf_t *T_B_goal)
     return FW_OK;
 }
 
+fw_status_t traj_lspb_halt(traj_lspb_t *lspb)
+{
+    FW_CHECK(lspb != NULL, FW_ERR_ARG);
+    traj_lspb_t *l = lspb;
+    const bool moving = (l->mode == TRAJ_MODE_RUN) || (l->mode == TRAJ_MODE_BRAKE) ||
+                        (l->mode == TRAJ_MODE_FINISH) || (l->mode == TRAJ_MODE_SCALE);
+    if (!moving || (l->u == 0)) {
+        return FW_OK; /* at rest already: nothing to stop (a plan not yet started keeps it) */
+    }
+    /* s stays where the last tick put it; the rest of the move is re-planned from (s, 0) on
+     * release, exactly as after a pause's own stop (a landing keeps its exact rest length). */
+    l->rest_len = l->landing ? ((fw_real)(l->plan.W - l->w) * l->plan.q_s) : FW_R(0.0);
+    l->landing = false;
+    l->mode = TRAJ_MODE_HOLD;
+    l->u = 0;
+    l->a = 0;
+    l->ticks_left = 0u;
+    l->sdot = FW_R(0.0);
+    l->sddot = FW_R(0.0);
+    return FW_OK;
+}
+
 fw_status_t traj_lspb_set_limits(traj_lspb_t *lspb, const traj_lspb_cfg_t *cfg)
 {
     FW_CHECK(lspb != NULL, FW_ERR_ARG);

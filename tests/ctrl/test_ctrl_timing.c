@@ -164,6 +164,64 @@ static void check_stale_stream(fw_real dt)
 static void test_a_stale_human_stream_faults_after_exactly_lat_thr_at_1ms(void **state) { (void)state; check_stale_stream(FW_R(0.001)); }
 static void test_a_stale_human_stream_faults_after_exactly_lat_thr_at_5ms(void **state) { (void)state; check_stale_stream(FW_R(0.005)); }
 
+/* A stale stream while the LSPB moves (S4, FREEZE): FAULT stops the command in joint space
+ * (hold-last-safe); once it is at rest, nothing moves until the release: not in FAULT, and
+ * not in the HOLD the FAULT clears into (the LSPB's pause is halted with the command; before,
+ * HOLD commanded the pause's leftover feed-forward from rest: campaign seed 136, 0.05 m/s). */
+static void check_hold_after_fault_starts_from_rest(fw_real dt)
+{
+    static loop_t L;
+    loop_setup(&L, 4u, dt);
+    loop_init(&L);
+    const uint32_t k_cut = (uint32_t)lround(0.2 / (double)dt);   /* in the start-up RECOVERY ramp */
+    uint32_t k_back = UINT32_MAX; /* the tracker returns on the tick after the FAULT */
+    bool moved = false, rested = false;
+    uint32_t k_hold = 0, hold_ticks = 0;
+    fw_vec3_t p_prev = fw_v3_zero();
+    for (uint32_t k = 0; k < (uint32_t)lround(3.0 / (double)dt); k++) {
+        L.human = (k < k_cut) || (k >= k_back);
+        const fw_ctrl_telemetry_t *t = loop_tick(&L);
+        if (t->mode == SAFETY_MODE_FAULT && k_back == UINT32_MAX) {
+            k_back = k + 1u;
+        }
+        fw_real dq = FW_R(0.0);
+        for (int i = 0; i < 7; i++) {
+            dq = fw_max(dq, fw_fabs(t->dq_cmd[i]));
+        }
+        if (k == k_cut - 1u) {
+            moved = dq > FW_R(0.001);
+        }
+        /* p_W_tcp is the reference's TCP at the start of the tick: checked from the tick
+         * after the command's first rest */
+        const bool check = rested;
+        if (t->mode == SAFETY_MODE_FAULT && dq == FW_R(0.0)) {
+            rested = true;
+        }
+        if (check && (t->mode == SAFETY_MODE_FAULT || t->mode == SAFETY_MODE_HOLD)) {
+            const double step = (double)fw_v3_norm(fw_v3_sub(t->p_W_tcp, p_prev));
+            if (step > 1e-9 || dq != FW_R(0.0)) {
+                fail_msg("tick %u (%s, phase %u): the TCP moved %.3g m after the rest", k,
+                         safety_mode_name(t->mode), (unsigned)t->traj_phase, step);
+            }
+            if (t->mode == SAFETY_MODE_HOLD) {
+                k_hold = (k_hold == 0u) ? k : k_hold;
+                hold_ticks++;
+            }
+        }
+        if (t->mode == SAFETY_MODE_RECOVERY && k_hold != 0u) {
+            break;
+        }
+        p_prev = t->p_W_tcp;
+    }
+    print_message("dt=%g: rest in FAULT, HOLD from tick %u for %u ticks without motion\n", (double)dt, k_hold, hold_ticks);
+    assert_true(moved);
+    assert_true(rested);
+    assert_true(hold_ticks > 0u);
+}
+
+static void test_hold_after_a_fault_starts_from_rest_at_1ms(void **state) { (void)state; check_hold_after_fault_starts_from_rest(FW_R(0.001)); }
+static void test_hold_after_a_fault_starts_from_rest_at_5ms(void **state) { (void)state; check_hold_after_fault_starts_from_rest(FW_R(0.005)); }
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -173,6 +231,8 @@ int main(void)
         cmocka_unit_test(test_release_dwell_is_exact_to_the_tick_at_5ms),
         cmocka_unit_test(test_a_stale_human_stream_faults_after_exactly_lat_thr_at_1ms),
         cmocka_unit_test(test_a_stale_human_stream_faults_after_exactly_lat_thr_at_5ms),
+        cmocka_unit_test(test_hold_after_a_fault_starts_from_rest_at_1ms),
+        cmocka_unit_test(test_hold_after_a_fault_starts_from_rest_at_5ms),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

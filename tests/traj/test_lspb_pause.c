@@ -11,6 +11,7 @@
  * whole-tick rounding of its three phases and the one repeated tick that lands sdot on 0. */
 #include "lspb_check.h"
 
+#include "fw_fault.h"
 #include "fw_so3.h"
 
 #define STOP_SLACK_TICKS 4.0
@@ -335,6 +336,54 @@ static void test_resume_replans_with_the_bounds_in_force(void **state)
     assert_true(peak_after > 0.45 * c.v_max / c.D);
 }
 
+/* traj_lspb_halt (the controller's joint-space stop ended while the profile still moved): in
+ * the cruise and in the middle of a pause's brake the profile stops where it is, s held bit for
+ * bit at sdot = 0 while the pause lasts; the release re-plans the rest and lands on s = 1
+ * exactly. A profile at rest, or one not yet moving, is left unchanged. */
+static void test_halt_stops_the_profile_where_it_is_and_the_release_finishes_the_move(void **state)
+{
+    (void)state;
+    lc_case_t c = short_case(1e-3, 20.0);
+    traj_lspb_cfg_t cfg = lc_cfg(&c);
+    for (int brake_ticks = 0; brake_ticks <= 3; brake_ticks += 3) {
+        traj_lspb_t l;
+        assert_int_equal(traj_lspb_init_line(&l, &cfg, (fw_real)c.D, (fw_real)c.theta), FW_OK);
+        traj_lspb_t fresh = l;
+        assert_int_equal(traj_lspb_halt(&l), FW_OK); /* not yet moving: unchanged */
+        assert_memory_equal(&l, &fresh, sizeof l);
+        traj_lspb_sample_t o;
+        o.phase = TRAJ_LSPB_ACCEL;
+        for (int k = 0; k < 100000 && o.phase != TRAJ_LSPB_CRUISE; k++) {
+            assert_int_equal(traj_lspb_advance(&l, false, &o), FW_OK);
+        }
+        for (int k = 0; k < brake_ticks; k++) { /* 0: halt in the cruise; 3: in the brake */
+            assert_int_equal(traj_lspb_advance(&l, true, &o), FW_OK);
+            assert_int_equal(o.phase, TRAJ_LSPB_BRAKE);
+        }
+        assert_true(o.sdot > FW_R(0.0));
+        const fw_real s_halt = o.s;
+        assert_int_equal(traj_lspb_halt(&l), FW_OK);
+        for (int k = 0; k < 50; k++) {
+            assert_int_equal(traj_lspb_advance(&l, true, &o), FW_OK);
+            assert_int_equal(o.phase, TRAJ_LSPB_HOLD);
+            assert_true(o.s == s_halt);
+            assert_true(o.sdot == FW_R(0.0));
+        }
+        traj_lspb_t held = l;
+        assert_int_equal(traj_lspb_halt(&l), FW_OK); /* at rest: unchanged */
+        assert_memory_equal(&l, &held, sizeof l);
+        int k = 0;
+        for (; k < 100000 && o.phase != TRAJ_LSPB_DONE; k++) {
+            assert_int_equal(traj_lspb_advance(&l, false, &o), FW_OK);
+            assert_true(o.s >= s_halt);
+        }
+        assert_true(o.s == FW_R(1.0));
+        assert_true(o.sdot == FW_R(0.0));
+    }
+    assert_int_equal(traj_lspb_halt(NULL), FW_ERR_ARG);
+    fw_fault_clear();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -344,6 +393,7 @@ int main(void)
         cmocka_unit_test(test_random_pause_windows_hold_every_bound_and_end_on_the_same_pose),
         cmocka_unit_test(test_new_goal_during_pause_restarts_from_the_current_pose),
         cmocka_unit_test(test_resume_replans_with_the_bounds_in_force),
+        cmocka_unit_test(test_halt_stops_the_profile_where_it_is_and_the_release_finishes_the_move),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
