@@ -136,6 +136,35 @@ bool read_cell(const cJSON *root, CellConfig *c, std::string *err)
 
 } // namespace
 
+bool parse_cell_json(const std::string &text, const std::string &name, CellConfig *out, std::string *err)
+{
+    if (text.find('\0') != std::string::npos) {
+        // cJSON reads up to the first NUL: refuse rather than ignore the rest of the file
+        *err = name + ": contains a NUL byte";
+        return false;
+    }
+    const char *end = nullptr;
+    cJSON *root = cJSON_ParseWithOpts(text.c_str(), &end, 1);
+    if (root == nullptr) {
+        int line = 1;
+        const char *stop = (end != nullptr) ? end : cJSON_GetErrorPtr();
+        for (const char *q = text.c_str(); stop != nullptr && q < stop && *q != '\0'; q++) {
+            line += (*q == '\n') ? 1 : 0;
+        }
+        *err = name + ":" + std::to_string(line) + ": not valid JSON";
+        return false;
+    }
+    CellConfig c = default_cell();
+    const bool ok = read_cell(root, &c, err);
+    cJSON_Delete(root);
+    if (!ok) {
+        *err = name + ": " + *err;
+        return false;
+    }
+    *out = c;
+    return true;
+}
+
 bool load_cell_json(const std::string &path, CellConfig *out, std::string *err)
 {
     std::ifstream in(path);
@@ -145,27 +174,7 @@ bool load_cell_json(const std::string &path, CellConfig *out, std::string *err)
     }
     std::stringstream ss;
     ss << in.rdbuf();
-    const std::string text = ss.str();
-    const char *end = nullptr;
-    cJSON *root = cJSON_ParseWithOpts(text.c_str(), &end, 1);
-    if (root == nullptr) {
-        int line = 1;
-        const char *stop = (end != nullptr) ? end : cJSON_GetErrorPtr();
-        for (const char *q = text.c_str(); stop != nullptr && q < stop && *q != '\0'; q++) {
-            line += (*q == '\n') ? 1 : 0;
-        }
-        *err = path + ":" + std::to_string(line) + ": not valid JSON";
-        return false;
-    }
-    CellConfig c = default_cell();
-    const bool ok = read_cell(root, &c, err);
-    cJSON_Delete(root);
-    if (!ok) {
-        *err = path + ": " + *err;
-        return false;
-    }
-    *out = c;
-    return true;
+    return parse_cell_json(ss.str(), path, out, err);
 }
 
 } // namespace hostsim

@@ -44,6 +44,8 @@ CellConfig default_cell();
 // Read a cell file (JSON, keys as in data/cell.json; unknown keys refused); false with
 // "path[:line]: reason" in *err.
 bool load_cell_json(const std::string &path, CellConfig *out, std::string *err);
+// The same from the file's text; `name` stands for the file in messages (fuzz/harness).
+bool parse_cell_json(const std::string &text, const std::string &name, CellConfig *out, std::string *err);
 
 // Check radii against the firmware's conservative ones; false with a reason.
 bool check_radii(const MannequinRadii &r, std::string *err);

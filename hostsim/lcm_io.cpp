@@ -8,6 +8,7 @@
 
 #include "hrc_auth.h"
 #include "hrc_channels.h"
+#include "hrc_counts.h"
 #include "hrc_crc.h"
 
 namespace hostsim {
@@ -112,7 +113,9 @@ void LcmIo::on_command(const lcm_recv_buf_t *rbuf, const char * /*channel*/, voi
 {
     LcmIo &io = *static_cast<LcmIo *>(self);
     drake::lcmt_panda_command m;
-    if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) != static_cast<int>(rbuf->data_size)) {
+    // the array counts first: the generated decoder sizes its vectors from them (hrc_counts.h)
+    if (!hrc_counts_fit_panda_command(static_cast<const uint8_t *>(rbuf->data), rbuf->data_size) ||
+        m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) != static_cast<int>(rbuf->data_size)) {
         io.decode_errors_++;
         return;
     }

@@ -38,9 +38,11 @@ $(LCMTYPES_STAMP): $(LCM_DEFS)
 $(LCMTYPES_GEN_C): $(LCMTYPES_STAMP) ;
 
 LCMTYPES_OBJS      := $(patsubst $(LCMTYPES_DIR)/c/%.c,$(LCMTYPES_DIR)/obj/host/%.o,$(LCMTYPES_GEN_C)) \
-                      $(LCMTYPES_DIR)/obj/host/hrc_crc.o $(LCMTYPES_DIR)/obj/host/hrc_auth.o
+                      $(LCMTYPES_DIR)/obj/host/hrc_crc.o $(LCMTYPES_DIR)/obj/host/hrc_auth.o \
+                      $(LCMTYPES_DIR)/obj/host/hrc_counts.o
 LCMTYPES_ASAN_OBJS := $(patsubst $(LCMTYPES_DIR)/c/%.c,$(LCMTYPES_DIR)/obj/asan/%.o,$(LCMTYPES_GEN_C)) \
-                      $(LCMTYPES_DIR)/obj/asan/hrc_crc.o $(LCMTYPES_DIR)/obj/asan/hrc_auth.o
+                      $(LCMTYPES_DIR)/obj/asan/hrc_crc.o $(LCMTYPES_DIR)/obj/asan/hrc_auth.o \
+                      $(LCMTYPES_DIR)/obj/asan/hrc_counts.o
 
 $(LCMTYPES_DIR)/obj/host/%.o: $(LCMTYPES_DIR)/c/%.c $(LCMTYPES_STAMP)
 	@mkdir -p $(@D)

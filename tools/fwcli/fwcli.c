@@ -3,7 +3,8 @@
  *
  *   build/bin/fwcli <command>     reads one JSON object per line on stdin, writes one per line
  *
- * Every input line gets exactly one output line: the result, or {"error": "..."}. A bad line
+ * Every input line but a blank one gets exactly one output line: the result, or {"error": "..."}
+ * (a line with a NUL byte in it too: an error). A bad line
  * never ends the session; the exit status is 0 at end of input (2 for a usage error).
  * It links the same firmware objects as everything else (build/host/libfw.a).
  */
@@ -12,21 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "commands.h"
-#include "fw_fault.h"
-
-typedef fwcli_status_t (*fwcli_handler_t)(const cJSON *in, cJSON *out, fwcli_err_t *err);
-
-typedef struct {
-    const char *name;
-    const char *help;
-    fwcli_handler_t handler;
-} fwcli_command_t;
-
-#define FWCLI_ENTRY(name, help) {#name, help, fwcli_cmd_##name},
-static const fwcli_command_t COMMANDS[] = {FWCLI_COMMANDS(FWCLI_ENTRY)};
-#undef FWCLI_ENTRY
-#define NUM_COMMANDS (sizeof COMMANDS / sizeof COMMANDS[0])
+#include "fwcli_line.h"
 
 static void usage(FILE *f)
 {
@@ -34,50 +21,9 @@ static void usage(FILE *f)
                "Reads one JSON object per line and answers each with one JSON line\n"
                "(SI units, base frame, matrices as lists of rows; {\"error\": ...} on bad input).\n\n"
                "commands:\n");
-    for (size_t i = 0; i < NUM_COMMANDS; i++) {
-        fprintf(f, "  %-10s %s\n", COMMANDS[i].name, COMMANDS[i].help);
+    for (size_t i = 0; i < FWCLI_NUM_COMMANDS; i++) {
+        fprintf(f, "  %-10s %s\n", FWCLI_COMMAND_TABLE[i].name, FWCLI_COMMAND_TABLE[i].help);
     }
-}
-
-static void print_error(const char *msg)
-{
-    cJSON *out = cJSON_CreateObject();
-    cJSON_AddStringToObject(out, "error", msg);
-    char *s = cJSON_PrintUnformatted(out);
-    puts(s);
-    cJSON_free(s);
-    cJSON_Delete(out);
-}
-
-static bool is_blank(const char *s)
-{
-    return s[strspn(s, " \t\r\n")] == '\0';
-}
-
-static void handle_line(const fwcli_command_t *cmd, const char *line)
-{
-    cJSON *in = cJSON_Parse(line);
-    if (in == NULL) {
-        print_error("malformed JSON");
-        return;
-    }
-    if (!cJSON_IsObject(in)) {
-        cJSON_Delete(in);
-        print_error("the input must be a JSON object");
-        return;
-    }
-    cJSON *out = cJSON_CreateObject();
-    fwcli_err_t err = {{0}};
-    fw_fault_clear();
-    if (cmd->handler(in, out, &err) == FWCLI_OK) {
-        char *s = cJSON_PrintUnformatted(out);
-        puts(s);
-        cJSON_free(s);
-    } else {
-        print_error(err.msg);
-    }
-    cJSON_Delete(out);
-    cJSON_Delete(in);
 }
 
 int main(int argc, char **argv)
@@ -86,12 +32,7 @@ int main(int argc, char **argv)
         usage((argc == 2) ? stdout : stderr);
         return (argc == 2) ? 0 : 2;
     }
-    const fwcli_command_t *cmd = NULL;
-    for (size_t i = 0; i < NUM_COMMANDS; i++) {
-        if (strcmp(argv[1], COMMANDS[i].name) == 0) {
-            cmd = &COMMANDS[i];
-        }
-    }
+    const fwcli_command_t *cmd = fwcli_find_command(argv[1]);
     if (cmd == NULL) {
         fprintf(stderr, "fwcli: unknown command \"%s\"\n\n", argv[1]);
         usage(stderr);
@@ -99,9 +40,12 @@ int main(int argc, char **argv)
     }
     char *line = NULL;
     size_t cap = 0;
-    while (getline(&line, &cap, stdin) >= 0) {
-        if (!is_blank(line)) {
-            handle_line(cmd, line);
+    ssize_t n;
+    while ((n = getline(&line, &cap, stdin)) >= 0) {
+        if (!fwcli_line_is_blank(line, (size_t)n)) {
+            char *answer = fwcli_answer_line(cmd, line, (size_t)n);
+            puts((answer != NULL) ? answer : "{\"error\":\"out of memory\"}");
+            cJSON_free(answer);
             fflush(stdout);
         }
     }

@@ -9,6 +9,7 @@
 
 #include "drake_lcmt_panda_command.h"
 #include "drake_lcmt_panda_status.h"
+#include "hrc_counts.h"
 #include "hrc_crc.h"
 #include "hrc_lcmt_fw_telemetry.h"
 #include "hrc_lcmt_human_skeleton.h"
@@ -52,8 +53,15 @@ void replay_reader_init(replay_reader_t *rd, lcm_eventlog_t *log, const char *pa
 static int payload_ok(const char *channel, const void *data, int len)
 {
     if (strcmp(channel, "PANDA_STATUS") == 0) {
+        /* the counts first: the generated decoder allocates from them (hrc_counts.h) */
+        if (!hrc_counts_fit_panda_status(data, (size_t)len)) {
+            return 0;
+        }
         TRY_TYPE(drake_lcmt_panda_status, data, len);
     } else if (strcmp(channel, "PANDA_COMMAND") == 0) {
+        if (!hrc_counts_fit_panda_command(data, (size_t)len)) {
+            return 0;
+        }
         TRY_TYPE(drake_lcmt_panda_command, data, len);
     } else if (strcmp(channel, "FW_TELEMETRY") == 0) {
         TRY_TYPE(hrc_lcmt_fw_telemetry, data, len);
@@ -141,9 +149,42 @@ static int printable(const char *s, int n)
     return 1;
 }
 
+/* The event at the reading position, before liblcm reads it: a sync word, a channel length in
+ * (0, 1000), a data length >= 0, the event inside the file and followed by the next sync word or
+ * the end of the file. liblcm's reader does not free the data of an event whose successor header
+ * is damaged (found by fuzz/harness/fuzz_replay_log.c: a leak per damaged event), and allocates
+ * whatever length the header says, so only a well-formed event is handed to it. Reads through
+ * the log's own stream and puts the position back. 1: well-formed (or the end of the file). */
+static int event_well_formed(const replay_reader_t *rd, int64_t start)
+{
+    FILE *f = rd->log->f;
+    const off_t pos = ftello(f);
+    uint8_t h[EVENT_HEADER], next[4];
+    const size_t got = fread(h, 1, sizeof h, f);
+    int ok = 0;
+    if (got == 0u && feof(f)) {
+        ok = 1; /* the end of the file: liblcm says so itself */
+    } else if (got == sizeof h && be32(h) == REPLAY_SYNC) {
+        const int32_t cl = (int32_t)be32(h + 20), dl = (int32_t)be32(h + 24);
+        const int64_t end = start + EVENT_HEADER + (int64_t)cl + (int64_t)dl;
+        if (cl > 0 && cl < 1000 && dl >= 0 && (rd->file_size < 0 || end <= rd->file_size)) {
+            ok = (rd->file_size >= 0 && end == rd->file_size) ||
+                 (fseeko(f, (off_t)end, SEEK_SET) == 0 && fread(next, 1, sizeof next, f) == sizeof next &&
+                  be32(next) == REPLAY_SYNC);
+        }
+    }
+    clearerr(f);
+    (void)fseeko(f, pos, SEEK_SET);
+    return ok;
+}
+
 int replay_reader_next(replay_reader_t *rd, lcm_eventlog_event_t **ev, int64_t *off, char *why, size_t why_len)
 {
     const int64_t start = rd->next_off;
+    if (!event_well_formed(rd, start)) {
+        explain_unreadable(rd, start, why, why_len);
+        return -1;
+    }
     lcm_eventlog_event_t *e = lcm_eventlog_read_next_event(rd->log);
     if (e == NULL) {
         if (rd->file_size >= 0 && start < rd->file_size) {
@@ -160,11 +201,14 @@ int replay_reader_next(replay_reader_t *rd, lcm_eventlog_event_t **ev, int64_t *
         snprintf(buf, sizeof buf, "%" PRId64 " bytes of garbage before the next sync word (at offset %" PRId64 ")",
                  at - start, at);
         bad = buf;
+    } else if (e->eventnum < 0 || e->eventnum == INT64_MAX) {
+        bad = "event number out of range";
     } else if (rd->next_num >= 0 && (e->eventnum < rd->next_num ||
                                       (e->eventnum > rd->next_num && !numbering_continues(rd, end, e->eventnum)))) {
         snprintf(buf, sizeof buf, "event number %" PRId64 ", expected %" PRId64, e->eventnum, rd->next_num);
         bad = buf;
-    } else if (rd->next_num >= 0 && (e->timestamp < rd->last_ts - TS_BACK_US || e->timestamp > rd->last_ts + TS_JUMP_US)) {
+    } else if (rd->next_num >= 0 && ((rd->last_ts >= INT64_MIN + TS_BACK_US && e->timestamp < rd->last_ts - TS_BACK_US) ||
+                                      (rd->last_ts <= INT64_MAX - TS_JUMP_US && e->timestamp > rd->last_ts + TS_JUMP_US))) {
         snprintf(buf, sizeof buf, "timestamp %" PRId64 " us jumps from %" PRId64, e->timestamp, rd->last_ts);
         bad = buf;
     } else if (!printable(e->channel, e->channellen)) {

@@ -291,7 +291,13 @@ int fw_scenario_load(const char *path, fw_real period_override_s, fw_scenario_t 
         return -1;
     }
     fclose(mem);
-    int rc = fw_scenario_parse(path, text, period_override_s, out, err);
+    int rc = -1;
+    if ((text != NULL) && (strlen(text) != len)) {
+        /* the text would end at the NUL and the rest of the file be silently ignored */
+        snprintf(err, CFG_ERR_LEN, "%.200s: contains a NUL byte", path);
+    } else {
+        rc = fw_scenario_parse(path, (text != NULL) ? text : "", period_override_s, out, err);
+    }
     free(text);
     if (rc == 0) {
         rc = resolve_trace(path, out, err);

@@ -6,6 +6,7 @@
 
 #include "drake_lcmt_panda_command.h"
 #include "drake_lcmt_panda_status.h"
+#include "hrc_counts.h"
 #include "hrc_crc.h"
 #include "hrc_lcmt_fw_telemetry.h"
 #include "hrc_lcmt_human_skeleton.h"
@@ -73,6 +74,17 @@ static fwh_reason_t judge(fwh_t *h, fwh_input_t kind, fwh_reason_t reason, int64
     return reason;
 }
 
+/* a - b saturated to the int64 range: the guards compare differences of values an input sets
+ * freely (stamps, sequence numbers), which must not overflow (found by fuzz/harness). */
+static int64_t sat_sub(int64_t a, int64_t b)
+{
+    int64_t d;
+    if (__builtin_sub_overflow(a, b, &d)) {
+        return (b < 0) ? INT64_MAX : INT64_MIN;
+    }
+    return d;
+}
+
 uint32_t fwh_count(const fwh_t *h, fwh_input_t kind, fwh_reason_t reason)
 {
     return ((unsigned)kind < FWH_INPUT_KINDS && (unsigned)reason < FWH_REASON_COUNT) ? h->counts[kind][reason] : 0u;
@@ -118,15 +130,16 @@ static fwh_reason_t guard_seq(fwh_seq_t *st, uint32_t window, int64_t seq)
             r = FWH_REASON_REPEATED;
         } else if (seq < st->last) {
             r = FWH_REASON_REORDERED;
-        } else if (seq - st->last > (int64_t)window) {
+        } else if (sat_sub(seq, st->last) > (int64_t)window) {
             r = FWH_REASON_SEQ_JUMP;
         }
     }
-    const bool far = (st->last >= 0) && ((seq - st->last > (int64_t)window) || (st->last - seq > (int64_t)window));
+    const bool far = (st->last >= 0) &&
+                     ((sat_sub(seq, st->last) > (int64_t)window) || (sat_sub(st->last, seq) > (int64_t)window));
     if (far) {
         /* far outside the window (a restart or a jump; a recent frame played again is not):
          * never the new baseline by itself */
-        st->cand_run = (st->cand_run > 0u && seq == st->cand + 1) ? st->cand_run + 1u : 1u;
+        st->cand_run = (st->cand_run > 0u && st->cand < INT64_MAX && seq == st->cand + 1) ? st->cand_run + 1u : 1u;
         st->cand = seq;
         if (st->cand_run >= FWH_RESYNC_FRAMES) {
             r = FWH_REASON_ACCEPTED; /* FWH_RESYNC_FRAMES consecutive frames: the source moved on */
@@ -150,11 +163,14 @@ fwh_reason_t fwh_on_skeleton(fwh_t *h, const uint8_t *data, size_t len)
         return judge(h, FWH_INPUT_SKELETON, FWH_REASON_MALFORMED, -1);
     }
     r = guard_origin(m.cell_id, h->cfg.cell_id, m.source_id, h->cfg.skeleton_source);
+    if ((r == FWH_REASON_ACCEPTED) && (m.seq < 0)) {
+        r = FWH_REASON_MALFORMED; /* a negative seq would disable the sequence check (last < 0: none yet) */
+    }
     const safety_human_cfg_t *hc = &h->sc.ctrl.safety.human;
     if ((r == FWH_REASON_ACCEPTED) && (h->last_utime >= 0)) {
-        if (h->last_utime - m.sensor_utime > hc->lat_thr_us) {
+        if (sat_sub(h->last_utime, m.sensor_utime) > hc->lat_thr_us) {
             r = FWH_REASON_LATE; /* captured longer ago than LAT_THR: useless for the stop decision */
-        } else if (m.sensor_utime - h->last_utime > hc->future_tol_us) {
+        } else if (sat_sub(m.sensor_utime, h->last_utime) > hc->future_tol_us) {
             r = FWH_REASON_FUTURE; /* a capture time the controller has not reached */
         }
     }
@@ -193,6 +209,9 @@ fwh_reason_t fwh_on_task(fwh_t *h, const uint8_t *data, size_t len)
     if ((r == FWH_REASON_ACCEPTED) && (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_START) &&
         (m.command != HRC_LCMT_TASK_COMMAND_COMMAND_NONE)) {
         r = FWH_REASON_UNSUPPORTED; /* STOP is not supported by this port yet: refused, counted */
+    }
+    if ((r == FWH_REASON_ACCEPTED) && (m.seq < 0)) {
+        r = FWH_REASON_MALFORMED; /* a negative seq would disable the sequence check (last < 0: none yet) */
     }
     if (r == FWH_REASON_ACCEPTED) {
         r = guard_seq(&h->task_seq, h->cfg.seq_window, m.seq);
@@ -279,7 +298,7 @@ static void encode(fwh_t *h, int64_t utime, const fw_real q_meas[7], const fw_re
     m.posture_gain = (double)t->posture_gain;
     m.human_ok = ((t->monitors & FW_CTRL_MON_STREAM) == 0u) ? 1 : 0;
     m.skeleton_seq = h->skel_seq.last;
-    m.skeleton_age = (h->skel_seq.last >= 0) ? 1e-6 * (double)(utime - h->frame.t_us) : NAN;
+    m.skeleton_age = (h->skel_seq.last >= 0) ? 1e-6 * ((double)utime - (double)h->frame.t_us) : NAN;
     const bool person = t->d_raw < SAFETY_D_FAR;
     m.d_raw = person ? (double)t->d_raw : NAN;
     m.d_min = person ? (double)t->d_min : NAN;
@@ -371,16 +390,21 @@ static void tick(fwh_t *h, int64_t now_us, bool fresh, const fw_real q[7], const
 fwh_reason_t fwh_on_status(fwh_t *h, const uint8_t *data, size_t len, fwh_out_t *out)
 {
     drake_lcmt_panda_status s;
-    if (drake_lcmt_panda_status_decode(data, 0, (int)len, &s) < 0) {
+    /* the counts first: the generated decoder allocates from them (hrc_counts.h) */
+    if ((len > (size_t)INT32_MAX) || !hrc_counts_fit_panda_status(data, len) ||
+        (drake_lcmt_panda_status_decode(data, 0, (int)len, &s) < 0)) {
         return judge(h, FWH_INPUT_STATUS, FWH_REASON_MALFORMED, -1);
     }
-    const int64_t offset = s.robot_utime - s.utime; /* the sender's robot clock against its utime */
+    /* the sender's robot clock against its utime (saturated: a clock that far off is another
+     * source anyway) */
+    const int64_t offset = sat_sub(s.robot_utime, s.utime);
     fwh_reason_t r = (s.num_joints != 7)          ? FWH_REASON_JOINT_COUNT
                      : (s.utime <= h->last_utime) ? FWH_REASON_UTIME /* monotonicity guard */
                                                   : FWH_REASON_ACCEPTED;
     if ((r == FWH_REASON_ACCEPTED) && h->status_latched &&
-        ((s.control_mode != h->status_control_mode) || (offset - h->status_clock_offset > FWH_STATUS_CLOCK_TOL_US) ||
-         (h->status_clock_offset - offset > FWH_STATUS_CLOCK_TOL_US))) {
+        ((s.control_mode != h->status_control_mode) ||
+         (sat_sub(offset, h->status_clock_offset) > FWH_STATUS_CLOCK_TOL_US) ||
+         (sat_sub(h->status_clock_offset, offset) > FWH_STATUS_CLOCK_TOL_US))) {
         r = FWH_REASON_SOURCE_CHANGE; /* another robot (or a sender playing one) */
     }
     fw_real q[7], dq[7];

@@ -9,7 +9,7 @@
  *   1. CRC-32 on the raw bytes (the channel's corruption)                       -> CRC
  *   2. HMAC-SHA256 tag with the cell's key (forgery, masquerade; lcmtypes/hrc_auth.h)
  *      (skipped only when the port runs without a key: a development setting)  -> AUTH
- *   3. decodes as its type                                                      -> MALFORMED
+ *   3. decodes as its type, with a sequence number >= 0                         -> MALFORMED
  *   4. addressed to this cell (cell_id)                                         -> ADDRESS
  *   5. from the expected source (source_id)                                     -> FOREIGN
  *   6. skeleton only: captured at most LAT_THR ago and not ahead of the controller clock by

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# fuzz/run.sh SECONDS TARGET... - run each fuzz target for SECONDS, one after the other, one
+# process each (-jobs=1 -workers=1 is libFuzzer's default of a single run: the machine is
+# shared). Called by `make fuzz` (mk/fuzz.mk), which builds the binaries first.
+#
+# Per target: the working corpus $FUZZ_DIR/corpus/<t>/ (new inputs land there) seeded by
+# fuzz/corpus/<t>/, crashes in $FUZZ_DIR/artifacts/<t>/, the log $FUZZ_DIR/logs/<t>.log and one
+# summary line in $FUZZ_DIR/summary.txt: executions, corpus size, cov and ft (libFuzzer's final
+# coverage counters), seconds, crashes. Exits non-zero if any target crashed, timed out, ran out
+# of memory or printed a sanitizer report.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+secs=${1:?usage: fuzz/run.sh SECONDS TARGET...}
+shift
+FUZZ_DIR=${FUZZ_DIR:-build/fuzz}
+VENV_PY=${VENV_PY:-build/venv/bin/python}
+mkdir -p "$FUZZ_DIR/logs"
+summary="$FUZZ_DIR/summary.txt"
+status=0
+for t in "$@"; do
+  work="$FUZZ_DIR/corpus/$t" art="$FUZZ_DIR/artifacts/$t/" log="$FUZZ_DIR/logs/$t.log"
+  mkdir -p "$work" "$art" "fuzz/regressions/$t"
+  args=(-max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+        -artifact_prefix="$art" "$work" "fuzz/corpus/$t")
+  start=$(date +%s)
+  case $t in
+    py_*) PYTHONPATH=tools "$VENV_PY" fuzz/py/fuzz_traces.py "${t#py_}" "${args[@]}" >"$log" 2>&1 ;;
+    *)    "$FUZZ_DIR/bin/$t" "${args[@]}" >"$log" 2>&1 ;;
+  esac
+  rc=$?
+  took=$(( $(date +%s) - start ))
+  execs=$(grep -oE 'stat::number_of_executed_units: [0-9]+' "$log" | tail -n 1 | awk '{print $2}')
+  last=$(grep -E '^#[0-9]+' "$log" | tail -n 1)
+  cov=$(echo "$last" | grep -oE 'cov: [0-9]+' | awk '{print $2}')
+  ft=$(echo "$last" | grep -oE 'ft: [0-9]+' | awk '{print $2}')
+  files=$(find "$work" -type f | wc -l)
+  crashes=$(find "$art" -type f | wc -l)
+  reports=$(grep -cE 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:|fuzz invariant broken' "$log")
+  line="fuzz $t: execs ${execs:-?} corpus $files cov ${cov:-?} ft ${ft:-?} time ${took}s crashes $crashes reports $reports rc $rc"
+  echo "$line" | tee -a "$summary"
+  if [[ $rc -ne 0 || $crashes -ne 0 || $reports -ne 0 ]]; then
+    status=1
+    echo "fuzz $t: FAILED, see $log and $art (minimise with -minimize_crash=1, keep it in fuzz/regressions/$t/)"
+  fi
+done
+exit $status
