@@ -2,6 +2,10 @@
 #include "hrc_counts.h"
 
 #define HRC_HEAD 16u /* fingerprint 8 + utime 8 [bytes] */
+/* the fixed fields after the arrays [bytes]: status control_command_success_rate 8, robot_mode 1,
+ * robot_utime 8, control_mode 1; command control_mode_expected 1 */
+#define HRC_STATUS_TAIL 18u
+#define HRC_COMMAND_TAIL 1u
 
 static int32_t be32_at(const uint8_t *b)
 {
@@ -15,8 +19,8 @@ int hrc_counts_fit_panda_status(const uint8_t *buf, size_t len)
         return 0;
     }
     const int32_t n = be32_at(buf + HRC_HEAD);
-    /* 8 arrays of n doubles follow the count */
-    return (n >= 0) && ((uint64_t)n * 64u <= (uint64_t)(len - HRC_HEAD - 4u));
+    /* 8 arrays of n doubles follow the count, then the fixed tail */
+    return (n >= 0) && ((uint64_t)n * 64u + HRC_STATUS_TAIL <= (uint64_t)(len - HRC_HEAD - 4u));
 }
 
 int hrc_counts_fit_panda_command(const uint8_t *buf, size_t len)
@@ -35,5 +39,5 @@ int hrc_counts_fit_panda_command(const uint8_t *buf, size_t len)
         }
         at += 4u + (size_t)n * 8u;
     }
-    return 1;
+    return len >= at + HRC_COMMAND_TAIL;
 }
