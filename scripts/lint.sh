@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # scripts/lint.sh DIR... - static analysis of the firmware cores.
 #   1. cppcheck (warning, style, performance, portability) - findings fail the lint;
-#   2. cppcheck's MISRA C:2012 addon where it runs - reported as a count per rule, informative
-#      (the rule texts are licensed separately, so only rule numbers are shown);
+#   2. cppcheck's MISRA C:2012 addon: every finding must be covered by a deviation record of
+#      docs/misra/deviations.md (scripts/misra_check.py cross-checks; an uncovered finding or a
+#      record that covers nothing fails the lint). Rule texts are licensed separately: numbers only;
 #   3. the strict warning set, compiled as C11 in both the double and the float build:
 #      -Wall -Wextra -Werror -Wconversion -Wshadow -Wdouble-promotion -pedantic (and more).
 set -uo pipefail
@@ -20,13 +21,17 @@ if ! cppcheck --quiet --std=c11 --enable=warning,style,performance,portability \
 fi
 
 misra_dump=$(mktemp -d)
-if cppcheck --quiet --std=c11 --addon=misra --dump --suppress=missingIncludeSystem \
+if cppcheck --quiet --std=c11 --addon=misra --suppress=missingIncludeSystem \
      --cppcheck-build-dir="$misra_dump" $incs $srcs 2>"$misra_dump/misra.txt" >/dev/null; then
   n=$(grep -c 'misra-c2012' "$misra_dump/misra.txt" || true)
-  echo "lint: MISRA C:2012 addon: $n findings (informative), by rule:"
-  grep -oE 'misra-c2012-[0-9.]+' "$misra_dump/misra.txt" | sort | uniq -c | sort -rn | head -15 | sed 's/^/  /'
+  echo "lint: MISRA C:2012 addon: $n findings, by rule:"
+  grep -oE 'misra-c2012-[0-9.]+' "$misra_dump/misra.txt" | sort | uniq -c | sort -rn | sed 's/^/  /'
+  # every finding must be covered by a deviation record (docs/misra/deviations.md)
+  if ! python3 scripts/misra_check.py "$misra_dump/misra.txt" docs/misra/deviations.md; then
+    echo "lint: MISRA findings not covered by a deviation record (fix them, or record a deviation)"; status=1
+  fi
 else
-  echo "lint: MISRA addon did not run here (informative only)"
+  echo "lint: the MISRA addon did not run"; status=1
 fi
 rm -rf "$misra_dump"
 find "${dirs[@]}" -maxdepth 1 -name '*.dump' -delete 2>/dev/null

@@ -6,6 +6,9 @@
 #include <stdint.h>
 #include <string.h>
 
+/* the bit copies below (memcpy between float and uint32_t) need equal sizes */
+_Static_assert(sizeof(float) == sizeof(uint32_t), "float is not 32 bits");
+
 /* pi/2 = PIO2_1 + PIO2_2 + PIO2_3: the first two have 11 significant bits, so k * PIO2_1 and
  * k * PIO2_2 are exact for |k| < 2^13. */
 #define PIO2_1 1.5703125f
@@ -133,9 +136,10 @@ float fw_acosf(float x)
 /* 2^k as a float for -126 <= k <= 127. */
 static float pow2i(int32_t k)
 {
-    const uint32_t bits = (uint32_t)(k + 127) << 23;
+    const int32_t biased = k + 127;
+    const uint32_t bits = (uint32_t)biased << 23;
     float f;
-    memcpy(&f, &bits, sizeof f);
+    (void)memcpy(&f, &bits, sizeof f);
     return f;
 }
 
@@ -180,17 +184,19 @@ float fw_logf(float x)
         return x; /* +inf */
     }
     uint32_t bits;
-    memcpy(&bits, &x, sizeof bits);
-    int32_t e = (int32_t)((bits >> 23) & 0xFFu) - 127;
+    (void)memcpy(&bits, &x, sizeof bits);
+    uint32_t field = (bits >> 23) & 0xFFu; /* the biased exponent */
+    int32_t e = (int32_t)field - 127;
     if (e == -127) {
         /* subnormal: scale into the normal range first */
         const float xs = x * 16777216.0f; /* 2^24 */
-        memcpy(&bits, &xs, sizeof bits);
-        e = (int32_t)((bits >> 23) & 0xFFu) - 127 - 24;
+        (void)memcpy(&bits, &xs, sizeof bits);
+        field = (bits >> 23) & 0xFFu;
+        e = (int32_t)field - 127 - 24;
     }
     bits = (bits & 0x007FFFFFu) | 0x3F800000u; /* mantissa in [1, 2) */
     float m;
-    memcpy(&m, &bits, sizeof m);
+    (void)memcpy(&m, &bits, sizeof m);
     if (m > 1.41421356f) {
         m *= 0.5f;
         e += 1;

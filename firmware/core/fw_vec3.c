@@ -21,11 +21,19 @@ fw_mat3_t fw_m3_identity(void)
  * link frames per tick go through here). */
 static void m3_mul_into(const fw_mat3_t *a, const fw_mat3_t *b, fw_mat3_t *r)
 {
-    const fw_real b00 = b->m[0][0], b01 = b->m[0][1], b02 = b->m[0][2];
-    const fw_real b10 = b->m[1][0], b11 = b->m[1][1], b12 = b->m[1][2];
-    const fw_real b20 = b->m[2][0], b21 = b->m[2][1], b22 = b->m[2][2];
+    const fw_real b00 = b->m[0][0];
+    const fw_real b01 = b->m[0][1];
+    const fw_real b02 = b->m[0][2];
+    const fw_real b10 = b->m[1][0];
+    const fw_real b11 = b->m[1][1];
+    const fw_real b12 = b->m[1][2];
+    const fw_real b20 = b->m[2][0];
+    const fw_real b21 = b->m[2][1];
+    const fw_real b22 = b->m[2][2];
     for (int i = 0; i < 3; i++) {
-        const fw_real ai0 = a->m[i][0], ai1 = a->m[i][1], ai2 = a->m[i][2];
+        const fw_real ai0 = a->m[i][0];
+        const fw_real ai1 = a->m[i][1];
+        const fw_real ai2 = a->m[i][2];
         r->m[i][0] = ai0 * b00 + ai1 * b10 + ai2 * b20;
         r->m[i][1] = ai0 * b01 + ai1 * b11 + ai2 * b21;
         r->m[i][2] = ai0 * b02 + ai1 * b12 + ai2 * b22;

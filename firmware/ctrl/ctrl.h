@@ -79,7 +79,7 @@ typedef enum {
     X(SAFETY_ERR, 11, "safety_step refused to run (no usable safety state): FAULT/CONFIG")   \
     X(TASK_ERR, 12, "the reference sample or the task twist failed: zero twist this tick")
 
-#define FW_CTRL_MON_ENUM_(name, bit, what) FW_CTRL_MON_##name = (1u << (bit)),
+#define FW_CTRL_MON_ENUM_(name, bit, what) FW_CTRL_MON_##name = ((uint32_t)1u << (bit)),
 enum { FW_CTRL_MON_LIST(FW_CTRL_MON_ENUM_) };
 #undef FW_CTRL_MON_ENUM_
 #define FW_CTRL_MON_COUNT_(name, bit, what) +1

@@ -3,10 +3,6 @@
  * 90 ms CoppeliaSim tick, the choice and its reason are stated next to it (DESIGN 12.7). */
 #include "ctrl.h"
 
-/* Thesis targets (world frame, DESIGN section 9). */
-static const fw_real GOAL_S1_W[3] = {FW_R(0.650), FW_R(-0.300), FW_R(0.900)};
-static const fw_real GOAL_S3_W[3] = {FW_R(0.468), FW_R(-0.360), FW_R(1.300)};
-
 static void ik_defaults(fw_ctrl_cfg_t *cfg, fw_real dt)
 {
     cfg->ik = ik_cfg_default();
@@ -31,6 +27,9 @@ static void ik_defaults(fw_ctrl_cfg_t *cfg, fw_real dt)
 
 static void task_defaults(fw_ctrl_cfg_t *cfg, fw_real dt)
 {
+    /* Thesis targets (world frame, DESIGN section 9). */
+    static const fw_real GOAL_S1_W[3] = {FW_R(0.650), FW_R(-0.300), FW_R(0.900)};
+    static const fw_real GOAL_S3_W[3] = {FW_R(0.468), FW_R(-0.360), FW_R(1.300)};
     const fw_real *goal = (cfg->task == FW_CTRL_TASK_LSPB) ? GOAL_S3_W : GOAL_S1_W;
     cfg->goal_p_W = fw_v3(goal[0], goal[1], goal[2]);
     cfg->goal_keep_orientation = true;
@@ -101,8 +100,13 @@ fw_status_t fw_ctrl_cfg_default(fw_ctrl_cfg_t *cfg, uint32_t scenario, fw_real d
         return FW_ERR_ARG;
     }
     cfg->scenario = scenario;
-    cfg->task = (scenario <= 2u) ? FW_CTRL_TASK_VFIELD
-                                 : ((scenario <= 4u) ? FW_CTRL_TASK_LSPB : FW_CTRL_TASK_FIXED_TCP);
+    if (scenario <= 2u) {
+        cfg->task = FW_CTRL_TASK_VFIELD;
+    } else if (scenario <= 4u) {
+        cfg->task = FW_CTRL_TASK_LSPB;
+    } else {
+        cfg->task = FW_CTRL_TASK_FIXED_TCP;
+    }
     cfg->dt = dt;
     cfg->budget_frac = FW_R(0.6); /* §3.6.2 beta */
     cfg->overrun_gain = FW_R(0.7); /* DESIGN 3 eta */
@@ -181,7 +185,9 @@ fw_status_t fw_ctrl_cfg_check(const fw_ctrl_cfg_t *cfg, const char **out_why)
         (cfg->rate.dt != cfg->dt) || (cfg->safety.dt != cfg->dt)) {
         return why(out_why, "every module must run at the controller's dt", FW_ERR_ARG);
     }
-    if ((cfg->task == FW_CTRL_TASK_FIXED_TCP) != (cfg->ik.task == IK_TASK_FULL)) {
+    const bool fixed_tcp = (cfg->task == FW_CTRL_TASK_FIXED_TCP);
+    const bool full_ik = (cfg->ik.task == IK_TASK_FULL);
+    if (fixed_tcp != full_ik) {
         return why(out_why, "the fixed-TCP task needs the full 6x7 IK task (and only it)", FW_ERR_ARG);
     }
     if (cfg->rate.n != 6u) {

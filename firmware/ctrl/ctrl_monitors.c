@@ -6,8 +6,8 @@
 FW_CTRL_MON_LIST(MON_BIT_OK_)
 #undef MON_BIT_OK_
 /* distinct bits: their sum equals their OR exactly when no bit appears twice */
-#define MON_SUM_(name, bit, what) +(1ull << (bit))
-_Static_assert((0ull FW_CTRL_MON_LIST(MON_SUM_)) == (unsigned long long)FW_CTRL_MON_ALL,
+#define MON_SUM_(name, bit, what) +(1ULL << (bit))
+_Static_assert((0ULL FW_CTRL_MON_LIST(MON_SUM_)) == (unsigned long long)FW_CTRL_MON_ALL,
                "two monitors share a bit in FW_CTRL_MON_LIST");
 #undef MON_SUM_
 

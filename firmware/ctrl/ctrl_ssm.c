@@ -82,7 +82,7 @@ static uint8_t sp_term(const safety_sp_cfg_t *sp, fw_real v)
     for (uint32_t i = 1u; i < 4u; i++) {
         best = (terms[i] > terms[best]) ? i : best;
     }
-    return (uint8_t)(FW_CTRL_SSM_BIND_HUMAN + best);
+    return (uint8_t)((uint32_t)FW_CTRL_SSM_BIND_HUMAN + best);
 }
 
 /* v_allow of (1) and (2) at separation d, and the bound that binds. */
@@ -167,8 +167,14 @@ static void joint_rate(const fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_re
     }
     const ik_cfg_t *ik = &cfg->ik;
     const ik_svd_t *svd = &c->ik.svd;
-    const uint32_t first = (ik->task == IK_TASK_ORIENTATION) ? 3u : 0u;
-    const uint32_t m = (ik->task == IK_TASK_FULL) ? 6u : 3u;
+    uint32_t first = 0u; /* first task row: orientation-only tasks start at row 3 */
+    uint32_t m = 3u;     /* task rows */
+    if (ik->task == IK_TASK_ORIENTATION) {
+        first = 3u;
+    }
+    if (ik->task == IK_TASK_FULL) {
+        m = 6u;
+    }
     if (!c->ik.initialised || (c->ik.ticks == 0u) || (svd->m != m) || (svd->k == 0u)) {
         return; /* no factorization yet: only the TCP's own motion counts */
     }
@@ -315,9 +321,13 @@ ctrl_ssm_out_t ctrl_ssm_bound(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const safe
         /* STOP_ONLY: the bound of (1) caps the vector field's TCP speed; the LSPB picks its
          * resume speed from it (ctrl_task.c) */
         o.v_allow = ctrl_ssm_speed_limit(cfg, so->d_cond, ssm_margin(cfg));
-        o.bind = !(o.v_allow < FW_REAL_MAX) ? (uint8_t)FW_CTRL_SSM_BIND_NONE
-                 : ((o.v_allow > FW_R(0.0)) ? sp_term(&cfg->safety.sp, o.v_allow)
-                                            : (uint8_t)FW_CTRL_SSM_BIND_NO_MOTION);
+        if (!(o.v_allow < FW_REAL_MAX)) {
+            o.bind = (uint8_t)FW_CTRL_SSM_BIND_NONE;
+        } else if (o.v_allow > FW_R(0.0)) {
+            o.bind = sp_term(&cfg->safety.sp, o.v_allow);
+        } else {
+            o.bind = (uint8_t)FW_CTRL_SSM_BIND_NO_MOTION;
+        }
     }
     tel->v_allow = fw_min(o.v_allow, FW_R(1e3));
     tel->ssm_k = o.k;

@@ -9,7 +9,7 @@
 
 fw_status_t fw_ctrl_init(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const char **why)
 {
-    memset(c, 0, sizeof *c);
+    (void)memset(c, 0, sizeof *c);
     fw_status_t st = fw_ctrl_cfg_check(cfg, why);
     if ((st == FW_OK) && (ctrl_goal_check(cfg, cfg->goal_p_W) != FW_OK) &&
         (cfg->task != FW_CTRL_TASK_FIXED_TCP)) {
@@ -77,6 +77,8 @@ static bool read_robot(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_in_
         }
     } else if (c->robot_missing < UINT32_MAX) {
         c->robot_missing++;
+    } else {
+        /* missing for 2^32 - 1 ticks: the count saturates */
     }
     for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
         q[i] = good ? in->q[i] : c->q_meas_last[i];
@@ -195,7 +197,7 @@ static void stage_safety(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_i
                          fw_ctrl_telemetry_t *tel)
 {
     safety_in_t sin;
-    memset(&sin, 0, sizeof sin);
+    (void)memset(&sin, 0, sizeof sin);
     sin.frame = in->human;
     sin.now_us = in->now_us;
     for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
@@ -247,7 +249,7 @@ static void stage_task_twist(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, 
  * the leak guard, saturation and integration: one ik_step on q_ref. */
 static void stage_ik(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, fw_ctrl_telemetry_t *tel)
 {
-    memset(&k->iout, 0, sizeof k->iout); /* read only when motion_ok, i.e. after a clean ik_step */
+    (void)memset(&k->iout, 0, sizeof k->iout); /* read only when motion_ok, i.e. after a clean ik_step */
     k->st_ik = FW_ERR_STATE;
     if (k->st == FW_OK) {
         ik_in_t iin;
@@ -339,7 +341,7 @@ fw_status_t fw_ctrl_tick(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_i
 {
     const uint32_t cycles_start = fw_hal_cycles();
     fw_ctrl_telemetry_t *tel = &out->tel;
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     tel->tick = c->tick;
     tel->t = (fw_real)c->tick * cfg->dt;
     tick_t k;
@@ -363,5 +365,13 @@ fw_status_t fw_ctrl_tick(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_i
     tel->compute_cycles = cycles;
     tel->budget_cycles = c->budget_cycles;
     tel->monitors = k.mon | (c->overrun_pending ? FW_CTRL_MON_TICK : 0u);
-    return (k.st != FW_OK) ? k.st : ((k.st_ik != FW_OK) ? k.st_ik : FW_OK);
+    fw_status_t st = FW_OK;
+    if (k.st != FW_OK) {
+        st = k.st;
+    } else if (k.st_ik != FW_OK) {
+        st = k.st_ik;
+    } else {
+        /* every stage ran clean */
+    }
+    return st;
 }

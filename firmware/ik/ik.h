@@ -207,10 +207,10 @@ typedef enum {
 #define IK_SAT_POS (1u << 3)     /* position clamp to [q_min + margin, q_max - margin] bound */
 #define IK_SAT_LEAK (1u << 4)    /* leak clamp scaled the secondary, beta < 1 (§3.3.5) */
 #define IK_SAT_POSTURE (1u << 5) /* the posture term hit its per-joint cap */
-#define IK_FLAG_RANK (1u << 8)   /* task Jacobian rank-deficient (rank < task rows) */
-#define IK_FLAG_FLOOR (1u << 9)  /* some s_i (i < rank) was raised to sigma_floor */
-#define IK_FLAG_DAMP_MAX (1u << 10) /* lambda at lambda_max (kappa >= kappa_hi / sigma <= lo) */
-#define IK_FLAG_NOCONV (1u << 11)   /* the SVD hit IK_SVD_MAX_SWEEPS (result still used) */
+#define IK_FLAG_RANK ((uint32_t)1u << 8)   /* task Jacobian rank-deficient (rank < task rows) */
+#define IK_FLAG_FLOOR ((uint32_t)1u << 9)  /* some s_i (i < rank) was raised to sigma_floor */
+#define IK_FLAG_DAMP_MAX ((uint32_t)1u << 10) /* lambda at lambda_max (kappa >= kappa_hi / sigma <= lo) */
+#define IK_FLAG_NOCONV ((uint32_t)1u << 11)   /* the SVD hit IK_SVD_MAX_SWEEPS (result still used) */
 
 typedef struct {
     ik_task_t task;                      /* primary task rows */

@@ -18,7 +18,7 @@
 
 #define NJ PANDA_NUM_JOINTS
 
-static void out_clear(ik_out_t *out, const ik_in_t *in)
+static void step_out_clear(ik_out_t *out, const ik_in_t *in)
 {
     for (uint32_t i = 0u; i < NJ; i++) {
         const fw_real qi = (in != NULL) ? in->q[i] : FW_R(0.0);
@@ -65,8 +65,14 @@ static fw_status_t check_inputs(const ik_in_t *in)
 static void build_task(const ik_cfg_t *cfg, const ik_in_t *in, const fw_real sq_w[NJ],
                        fw_mat_t *J_task, ik_t *ik, fw_vec_t *x_w, fw_real *x_norm)
 {
-    const uint32_t first = (cfg->task == IK_TASK_ORIENTATION) ? 3u : 0u;
-    const uint32_t m = (cfg->task == IK_TASK_FULL) ? 6u : 3u;
+    uint32_t first = 0u; /* first task row: orientation-only tasks start at row 3 */
+    uint32_t m = 3u;     /* task rows */
+    if (cfg->task == IK_TASK_ORIENTATION) {
+        first = 3u;
+    }
+    if (cfg->task == IK_TASK_FULL) {
+        m = 6u;
+    }
     const fw_real sp = fw_sqrt(cfg->task_w_p);
     const fw_real sw = fw_sqrt(cfg->task_w_w);
     (void)fw_mat_zero(J_task, m, NJ);
@@ -217,6 +223,8 @@ static fw_status_t step_checked(ik_t *ik, const ik_cfg_t *cfg, const ik_in_t *in
         out->flags |= IK_FLAG_NOCONV; /* reported; the factorization is still orthonormal */
     } else if (svd_st != FW_OK) {
         return svd_st;
+    } else {
+        /* converged */
     }
     fw_status_t st = health(cfg, ik, out);
     fw_vec_t qt;
@@ -251,7 +259,7 @@ fw_status_t ik_step(ik_t *ik, const ik_cfg_t *cfg, const ik_in_t *in, ik_out_t *
     if (out == NULL) {
         return FW_ERR_ARG;
     }
-    out_clear(out, in);
+    step_out_clear(out, in);
     fw_status_t st = FW_OK;
     if ((ik == NULL) || (cfg == NULL) || (in == NULL)) {
         st = FW_ERR_ARG;
@@ -274,7 +282,7 @@ fw_status_t ik_step(ik_t *ik, const ik_cfg_t *cfg, const ik_in_t *in, ik_out_t *
         ik->last = st;
     }
     if (st != FW_OK) {
-        out_clear(out, in);
+        step_out_clear(out, in);
     }
     return st;
 }

@@ -62,7 +62,10 @@ void ik_complete_basis(fw_mat_t *Q, uint32_t p, uint32_t k, uint32_t cols, const
 {
     /* a converged Jacobi column is orthogonal to the others to |cos| <= IK_SVD_TOL already: one
      * pass brings it to the rounding level; after FW_ERR_NOCONV, and for completion vectors, two */
-    const uint32_t passes_sv = converged ? 1u : 2u;
+    uint32_t passes_sv = 2u;
+    if (converged) {
+        passes_sv = 1u;
+    }
     const uint32_t last = (cols < p) ? cols : p;
     for (uint32_t c = 0u; c < last; c++) {
         fw_real v[FW_MAT_MAX] = {FW_R(0.0)};

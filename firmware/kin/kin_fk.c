@@ -38,12 +38,12 @@ static fw_tf_t mdh_transform(const panda_mdh_t *dh, fw_real q)
     return t;
 }
 
-static bool tf_isfinite(const fw_tf_t *t) { return fw_m3_isfinite(&t->R) && fw_v3_isfinite(t->p); }
+static bool fk_tf_isfinite(const fw_tf_t *t) { return fw_m3_isfinite(&t->R) && fw_v3_isfinite(t->p); }
 
 fw_status_t kin_fk(const kin_cfg_t *cfg, const fw_real q[PANDA_NUM_JOINTS], kin_frames_t *out)
 {
     const fw_tf_t I = fw_tf_identity();
-    if (!fw_all_finite(q, PANDA_NUM_JOINTS) || !tf_isfinite(&cfg->T_F_T)) {
+    if (!fw_all_finite(q, PANDA_NUM_JOINTS) || !fk_tf_isfinite(&cfg->T_F_T)) {
         for (uint32_t i = 0u; i < PANDA_NUM_JOINTS; i++) {
             out->T_B_L[i] = I;
         }

@@ -409,11 +409,20 @@ typedef struct {
 
 /* The integer configuration the transition function uses. */
 typedef struct {
-    int32_t r_stop_um, r_release_um, r_caution_um, h_caution_um; /* [um] */
-    uint32_t t_release_ticks, t_caution_ticks, t_rec_ticks, t_fault_clear_ticks; /* [ticks] >= 1 */
+    int32_t r_stop_um; /* [um] */
+    int32_t r_release_um; /* [um] */
+    int32_t r_caution_um; /* [um] */
+    int32_t h_caution_um; /* [um] */
+    uint32_t t_release_ticks; /* [ticks] >= 1 */
+    uint32_t t_caution_ticks; /* [ticks] >= 1 */
+    uint32_t t_rec_ticks; /* [ticks] >= 1 */
+    uint32_t t_fault_clear_ticks; /* [ticks] >= 1 */
     bool fault_ack_required;
     safety_hold_policy_t hold_policy;
-    fw_real caution_speed_min, gain_track, gain_caution, gain_hold; /* [-] */
+    fw_real caution_speed_min; /* [-] */
+    fw_real gain_track; /* [-] */
+    fw_real gain_caution; /* [-] */
+    fw_real gain_hold; /* [-] */
     safety_ssm_t ssm;
 } safety_sup_cfg_t;
 
@@ -554,7 +563,10 @@ typedef struct {
     int64_t now_us;                 /* controller time [us] */
     fw_real q[PANDA_NUM_JOINTS];    /* measured joint positions [rad] */
     fw_real dq[PANDA_NUM_JOINTS];   /* measured joint velocities [rad/s] */
-    bool target_valid, ik_ok, overrun, ack; /* see safety_sup_in_t */
+    bool target_valid; /* see safety_sup_in_t */
+    bool ik_ok;
+    bool overrun;
+    bool ack;
     bool internal_fault;            /* fw_fault_get().count > 0 (the caller reads the log) */
     /* CONTINUOUS SSM: per human volume (safety_hcap_t), the separation of that volume below
      * which the controller limits the task speed [m] (0: never). safety_step hands the

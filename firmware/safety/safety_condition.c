@@ -27,7 +27,7 @@ void safety_cond_cfg_default(safety_cond_cfg_t *cfg, fw_real dt)
     cfg->n_debounce = 3u;        /* 3 samples: a single-sample outlier never releases */
 }
 
-static fw_status_t cfg_check(const safety_cond_cfg_t *cfg)
+static fw_status_t cond_cfg_check(const safety_cond_cfg_t *cfg)
 {
     if (!fw_isfinite(cfg->dt) || !(cfg->dt > FW_R(0.0)) || !fw_isfinite(cfg->v_rise_max) ||
         !(cfg->v_rise_max > FW_R(0.0)) || (cfg->n_debounce == 0u) ||
@@ -52,7 +52,7 @@ fw_status_t safety_cond_init(safety_cond_t *c, const safety_cond_cfg_t *cfg)
 {
     FW_CHECK(c != NULL, FW_ERR_ARG);
     restart(c);
-    if ((cfg == NULL) || (cfg_check(cfg) != FW_OK)) {
+    if ((cfg == NULL) || (cond_cfg_check(cfg) != FW_OK)) {
         return FW_ERR_ARG;
     }
     return FW_OK;
@@ -63,7 +63,7 @@ fw_status_t safety_cond_step(safety_cond_t *c, const safety_cond_cfg_t *cfg, fw_
 {
     FW_CHECK((c != NULL) && (d_out != NULL), FW_ERR_ARG);
     *d_out = FW_R(0.0); /* safe output on every error path: contact */
-    if ((cfg == NULL) || (cfg_check(cfg) != FW_OK)) {
+    if ((cfg == NULL) || (cond_cfg_check(cfg) != FW_OK)) {
         restart(c);
         return FW_ERR_ARG;
     }

@@ -46,26 +46,14 @@
 #define BONE_JUMP_MAX FW_R(0.10)
 #define POS_ABS_MAX FW_R(10.0)
 
-#define ALL_JOINTS_MASK ((1u << SAFETY_NUM_SKEL_JOINTS) - 1u)
+#define ALL_JOINTS_MASK (((uint32_t)1u << SAFETY_NUM_SKEL_JOINTS) - 1u)
 
 typedef struct {
-    uint8_t j0, j1;      /* joints */
+    uint8_t j0; /* the bone runs from joint j0 to joint j1 (safety_joint_t) */
+    uint8_t j1;
     fw_real len_min_m;   /* plausible length range [m] */
     fw_real len_max_m;
 } bone_t;
-
-static const bone_t BONES[SAFETY_NUM_BONES] = {
-    {(uint8_t)SAFETY_J_HC, (uint8_t)SAFETY_J_ABD, FW_R(0.0), FW_R(0.6)},
-    {(uint8_t)SAFETY_J_ABD, (uint8_t)SAFETY_J_SPINE, FW_R(0.0), FW_R(0.6)},
-    {(uint8_t)SAFETY_J_SPINE, (uint8_t)SAFETY_J_SC, FW_R(0.0), FW_R(0.6)},
-    {(uint8_t)SAFETY_J_SC, (uint8_t)SAFETY_J_HEAD, FW_R(0.03), FW_R(0.6)},
-    {(uint8_t)SAFETY_J_SC, (uint8_t)SAFETY_J_LS, FW_R(0.03), FW_R(0.4)},
-    {(uint8_t)SAFETY_J_LS, (uint8_t)SAFETY_J_LE, FW_R(0.08), FW_R(0.6)},
-    {(uint8_t)SAFETY_J_LE, (uint8_t)SAFETY_J_LW, FW_R(0.08), FW_R(0.6)},
-    {(uint8_t)SAFETY_J_SC, (uint8_t)SAFETY_J_RS, FW_R(0.03), FW_R(0.4)},
-    {(uint8_t)SAFETY_J_RS, (uint8_t)SAFETY_J_RE, FW_R(0.08), FW_R(0.6)},
-    {(uint8_t)SAFETY_J_RE, (uint8_t)SAFETY_J_RW, FW_R(0.08), FW_R(0.6)},
-};
 
 void safety_human_cfg_default(safety_human_cfg_t *cfg)
 {
@@ -198,6 +186,18 @@ static safety_cause_t check_frame(const safety_human_t *h, const safety_human_cf
                                   fw_vec3_t p_W[SAFETY_NUM_SKEL_JOINTS],
                                   fw_real len[SAFETY_NUM_BONES])
 {
+    static const bone_t BONES[SAFETY_NUM_BONES] = {
+        {(uint8_t)SAFETY_J_HC, (uint8_t)SAFETY_J_ABD, FW_R(0.0), FW_R(0.6)},
+        {(uint8_t)SAFETY_J_ABD, (uint8_t)SAFETY_J_SPINE, FW_R(0.0), FW_R(0.6)},
+        {(uint8_t)SAFETY_J_SPINE, (uint8_t)SAFETY_J_SC, FW_R(0.0), FW_R(0.6)},
+        {(uint8_t)SAFETY_J_SC, (uint8_t)SAFETY_J_HEAD, FW_R(0.03), FW_R(0.6)},
+        {(uint8_t)SAFETY_J_SC, (uint8_t)SAFETY_J_LS, FW_R(0.03), FW_R(0.4)},
+        {(uint8_t)SAFETY_J_LS, (uint8_t)SAFETY_J_LE, FW_R(0.08), FW_R(0.6)},
+        {(uint8_t)SAFETY_J_LE, (uint8_t)SAFETY_J_LW, FW_R(0.08), FW_R(0.6)},
+        {(uint8_t)SAFETY_J_SC, (uint8_t)SAFETY_J_RS, FW_R(0.03), FW_R(0.4)},
+        {(uint8_t)SAFETY_J_RS, (uint8_t)SAFETY_J_RE, FW_R(0.08), FW_R(0.6)},
+        {(uint8_t)SAFETY_J_RE, (uint8_t)SAFETY_J_RW, FW_R(0.08), FW_R(0.6)},
+    };
     if (h->have_good) {
         const uint32_t dseq = f->seq - h->seq_good; /* serial-number arithmetic (wraps) */
         if (dseq == 0u) {

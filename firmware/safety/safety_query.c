@@ -70,8 +70,12 @@
 /* Human side as a structure of arrays [m, W]: segment start, direction b - a, 1/|b - a|^2
  * (0 for a sphere), radius. */
 typedef struct {
-    fw_real ax[QUERY_LANES], ay[QUERY_LANES], az[QUERY_LANES];
-    fw_real dx[QUERY_LANES], dy[QUERY_LANES], dz[QUERY_LANES];
+    fw_real ax[QUERY_LANES];
+    fw_real ay[QUERY_LANES];
+    fw_real az[QUERY_LANES];
+    fw_real dx[QUERY_LANES];
+    fw_real dy[QUERY_LANES];
+    fw_real dz[QUERY_LANES];
     fw_real e[QUERY_LANES];     /* |b - a|^2 [m^2] */
     fw_real inv_e[QUERY_LANES]; /* 1 / e, 0 for a sphere [1/m^2] */
     fw_real r[QUERY_LANES];
@@ -83,7 +87,15 @@ typedef struct {
 /* One robot proxy as the other body [m, W]: start, direction, 1/|d|^2 (0 for a sphere) and
  * the padded radius r_k + rho_r. */
 typedef struct {
-    fw_real ax, ay, az, dx, dy, dz, a, inv_a, r;
+    fw_real ax;
+    fw_real ay;
+    fw_real az;
+    fw_real dx;
+    fw_real dy;
+    fw_real dz;
+    fw_real a;
+    fw_real inv_a;
+    fw_real r;
 } query_proxy_t;
 
 /* Streaming smooth-minimum sum of one group: m = running minimum, sum = sum exp(-(x - m)/tau),
@@ -102,30 +114,29 @@ typedef struct {
  * +, -, *, the tables and one float-to-integer conversion, so the float build gives the
  * target's bits. Relative error a few ulps: in the smooth minimum at most tau x 1e-15. */
 #define QUERY_EXP_TABLE 48u
-static const fw_real POW2_NEG[QUERY_EXP_TABLE] = {
-    FW_R(0x1p-0),  FW_R(0x1p-1),  FW_R(0x1p-2),  FW_R(0x1p-3),  FW_R(0x1p-4),  FW_R(0x1p-5),
-    FW_R(0x1p-6),  FW_R(0x1p-7),  FW_R(0x1p-8),  FW_R(0x1p-9),  FW_R(0x1p-10), FW_R(0x1p-11),
-    FW_R(0x1p-12), FW_R(0x1p-13), FW_R(0x1p-14), FW_R(0x1p-15), FW_R(0x1p-16), FW_R(0x1p-17),
-    FW_R(0x1p-18), FW_R(0x1p-19), FW_R(0x1p-20), FW_R(0x1p-21), FW_R(0x1p-22), FW_R(0x1p-23),
-    FW_R(0x1p-24), FW_R(0x1p-25), FW_R(0x1p-26), FW_R(0x1p-27), FW_R(0x1p-28), FW_R(0x1p-29),
-    FW_R(0x1p-30), FW_R(0x1p-31), FW_R(0x1p-32), FW_R(0x1p-33), FW_R(0x1p-34), FW_R(0x1p-35),
-    FW_R(0x1p-36), FW_R(0x1p-37), FW_R(0x1p-38), FW_R(0x1p-39), FW_R(0x1p-40), FW_R(0x1p-41),
-    FW_R(0x1p-42), FW_R(0x1p-43), FW_R(0x1p-44), FW_R(0x1p-45), FW_R(0x1p-46), FW_R(0x1p-47),
-};
-/* 2^(-j/32), j = 0..31, correctly rounded doubles (hex) */
-static const fw_real POW2_NEG32[32] = {
-    FW_R(0x1.0000000000000p+0), FW_R(0x1.f50765b6e4540p-1), FW_R(0x1.ea4afa2a490dap-1), FW_R(0x1.dfc97337b9b5fp-1),
-    FW_R(0x1.d5818dcfba487p-1), FW_R(0x1.cb720dcef9069p-1), FW_R(0x1.c199bdd85529cp-1), FW_R(0x1.b7f76f2fb5e47p-1),
-    FW_R(0x1.ae89f995ad3adp-1), FW_R(0x1.a5503b23e255dp-1), FW_R(0x1.9c49182a3f090p-1), FW_R(0x1.93737b0cdc5e5p-1),
-    FW_R(0x1.8ace5422aa0dbp-1), FW_R(0x1.82589994cce13p-1), FW_R(0x1.7a11473eb0187p-1), FW_R(0x1.71f75e8ec5f74p-1),
-    FW_R(0x1.6a09e667f3bcdp-1), FW_R(0x1.6247eb03a5585p-1), FW_R(0x1.5ab07dd485429p-1), FW_R(0x1.5342b569d4f82p-1),
-    FW_R(0x1.4bfdad5362a27p-1), FW_R(0x1.44e086061892dp-1), FW_R(0x1.3dea64c123422p-1), FW_R(0x1.371a7373aa9cbp-1),
-    FW_R(0x1.306fe0a31b715p-1), FW_R(0x1.29e9df51fdee1p-1), FW_R(0x1.2387a6e756238p-1), FW_R(0x1.1d4873168b9aap-1),
-    FW_R(0x1.172b83c7d517bp-1), FW_R(0x1.11301d0125b51p-1), FW_R(0x1.0b5586cf9890fp-1), FW_R(0x1.059b0d3158574p-1),
-};
-
 static fw_real exp_neg(fw_real z)
 {
+    static const fw_real POW2_NEG[QUERY_EXP_TABLE] = {
+        FW_R(0x1p-0),  FW_R(0x1p-1),  FW_R(0x1p-2),  FW_R(0x1p-3),  FW_R(0x1p-4),  FW_R(0x1p-5),
+        FW_R(0x1p-6),  FW_R(0x1p-7),  FW_R(0x1p-8),  FW_R(0x1p-9),  FW_R(0x1p-10), FW_R(0x1p-11),
+        FW_R(0x1p-12), FW_R(0x1p-13), FW_R(0x1p-14), FW_R(0x1p-15), FW_R(0x1p-16), FW_R(0x1p-17),
+        FW_R(0x1p-18), FW_R(0x1p-19), FW_R(0x1p-20), FW_R(0x1p-21), FW_R(0x1p-22), FW_R(0x1p-23),
+        FW_R(0x1p-24), FW_R(0x1p-25), FW_R(0x1p-26), FW_R(0x1p-27), FW_R(0x1p-28), FW_R(0x1p-29),
+        FW_R(0x1p-30), FW_R(0x1p-31), FW_R(0x1p-32), FW_R(0x1p-33), FW_R(0x1p-34), FW_R(0x1p-35),
+        FW_R(0x1p-36), FW_R(0x1p-37), FW_R(0x1p-38), FW_R(0x1p-39), FW_R(0x1p-40), FW_R(0x1p-41),
+        FW_R(0x1p-42), FW_R(0x1p-43), FW_R(0x1p-44), FW_R(0x1p-45), FW_R(0x1p-46), FW_R(0x1p-47),
+    };
+    /* 2^(-j/32), j = 0..31, correctly rounded doubles (hex) */
+    static const fw_real POW2_NEG32[32] = {
+        FW_R(0x1.0000000000000p+0), FW_R(0x1.f50765b6e4540p-1), FW_R(0x1.ea4afa2a490dap-1), FW_R(0x1.dfc97337b9b5fp-1),
+        FW_R(0x1.d5818dcfba487p-1), FW_R(0x1.cb720dcef9069p-1), FW_R(0x1.c199bdd85529cp-1), FW_R(0x1.b7f76f2fb5e47p-1),
+        FW_R(0x1.ae89f995ad3adp-1), FW_R(0x1.a5503b23e255dp-1), FW_R(0x1.9c49182a3f090p-1), FW_R(0x1.93737b0cdc5e5p-1),
+        FW_R(0x1.8ace5422aa0dbp-1), FW_R(0x1.82589994cce13p-1), FW_R(0x1.7a11473eb0187p-1), FW_R(0x1.71f75e8ec5f74p-1),
+        FW_R(0x1.6a09e667f3bcdp-1), FW_R(0x1.6247eb03a5585p-1), FW_R(0x1.5ab07dd485429p-1), FW_R(0x1.5342b569d4f82p-1),
+        FW_R(0x1.4bfdad5362a27p-1), FW_R(0x1.44e086061892dp-1), FW_R(0x1.3dea64c123422p-1), FW_R(0x1.371a7373aa9cbp-1),
+        FW_R(0x1.306fe0a31b715p-1), FW_R(0x1.29e9df51fdee1p-1), FW_R(0x1.2387a6e756238p-1), FW_R(0x1.1d4873168b9aap-1),
+        FW_R(0x1.172b83c7d517bp-1), FW_R(0x1.11301d0125b51p-1), FW_R(0x1.0b5586cf9890fp-1), FW_R(0x1.059b0d3158574p-1),
+    };
     const fw_real INV_LN2_32 = FW_R(46.16624130844683); /* 32 / ln 2 */
 #ifdef FW_REAL_FLOAT
     const fw_real LN2_32_HI = FW_R(0x1.62ep-6); /* 12 significant bits */
@@ -195,7 +206,7 @@ static void pair_clear(safety_pair_t *p)
     p->capsule = 0u;
 }
 
-static void out_clear(safety_dist_out_t *out)
+static void query_out_clear(safety_dist_out_t *out)
 {
     pair_clear(&out->min);
     out->d_smooth = SAFETY_D_FAR;
@@ -212,7 +223,7 @@ static void out_clear(safety_dist_out_t *out)
 /* The safe output on error: contact everywhere, no witnesses. */
 static void out_fail(safety_dist_out_t *out)
 {
-    out_clear(out);
+    query_out_clear(out);
     out->min.d = FW_R(0.0);
     out->d_smooth = FW_R(0.0);
     for (uint32_t g = 0u; g < SAFETY_NUM_GROUPS; g++) {
@@ -428,7 +439,7 @@ fw_status_t safety_dist_query(const safety_dist_cfg_t *cfg, const safety_robot_c
                               safety_dist_out_t *out)
 {
     FW_CHECK((cfg != NULL) && (robot != NULL) && (human != NULL) && (out != NULL), FW_ERR_ARG);
-    out_clear(out);
+    query_out_clear(out);
     if (!fw_isfinite(cfg->rho_r) || !fw_isfinite(cfg->tau) || (cfg->rho_r < FW_R(0.0)) ||
         !(cfg->tau > FW_R(0.0)) || (robot->n > SAFETY_MAX_PROXIES)) {
         out_fail(out);

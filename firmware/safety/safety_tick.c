@@ -32,7 +32,7 @@ void safety_cfg_default(safety_cfg_t *cfg, fw_real dt)
     safety_rep_cfg_default(&cfg->rep, dt);
 }
 
-static fw_status_t cfg_check(const safety_cfg_t *cfg)
+static fw_status_t tick_cfg_check(const safety_cfg_t *cfg)
 {
     const fw_tf_t *T = &cfg->T_W_B;
     if (!fw_isfinite(cfg->dt) || !(cfg->dt > FW_R(0.0)) || !fw_m3_isfinite(&T->R) ||
@@ -79,7 +79,7 @@ fw_status_t safety_init(safety_t *s, const safety_cfg_t *cfg)
     safety_sup_params_t bad;
     safety_sup_params_default(&bad, FW_R(0.0)); /* dt = 0: leaves an all-zero (invalid) cfg */
     (void)safety_sup_cfg_make((cfg == NULL) ? &bad : &cfg->sup, &s->sup_cfg);
-    fw_status_t st = (cfg == NULL) ? FW_ERR_ARG : cfg_check(cfg);
+    fw_status_t st = (cfg == NULL) ? FW_ERR_ARG : tick_cfg_check(cfg);
     if (st == FW_OK) {
         st = safety_human_init(&s->human, &cfg->human);
     }

@@ -111,9 +111,10 @@ bool sim_human_frame(const sim_human_cfg_t *cfg, fw_real t, fw_real dt, uint32_t
     for (uint32_t j = 0u; j < SAFETY_NUM_SKEL_JOINTS; j++) {
         frame->p_S[j] = fw_tf_apply(&T_S_W, p_W[j]);
     }
-    frame->t_us = (int64_t)(t_k * FW_R(1e6) + FW_R(0.5));
+    const fw_real t_us = t_k * FW_R(1e6) + FW_R(0.5);
+    frame->t_us = (int64_t)t_us;
     frame->seq = k;
-    frame->joint_mask = (1u << SAFETY_NUM_SKEL_JOINTS) - 1u;
+    frame->joint_mask = ((uint32_t)1u << SAFETY_NUM_SKEL_JOINTS) - 1u;
     frame->valid = !((cfg->dropout_every != 0u) && ((k % cfg->dropout_every) == (cfg->dropout_every - 1u)));
     return true;
 }

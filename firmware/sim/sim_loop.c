@@ -1,17 +1,20 @@
 /* sim_loop.c - the controller's input for one closed-loop tick on the plant (see sim.h). */
 #include "sim.h"
 
+#include <stddef.h>
+
 void sim_loop_input(const sim_plant_t *plant, const sim_human_cfg_t *person, uint32_t *person_seq, uint32_t tick,
                     fw_real dt, safety_skeleton_t *frame, fw_ctrl_in_t *in)
 {
-    in->now_us = (int64_t)tick * (int64_t)(dt * FW_R(1e6) + FW_R(0.5));
+    const fw_real period_us = dt * FW_R(1e6) + FW_R(0.5);
+    in->now_us = (int64_t)tick * (int64_t)period_us;
     in->robot_fresh = true;
     for (uint32_t i = 0u; i < PANDA_NUM_JOINTS; i++) {
         in->q[i] = plant->q[i];
         in->dq[i] = plant->dq[i];
     }
-    const bool due = (person != 0) && sim_human_frame(person, (fw_real)tick * dt, dt, person_seq, frame);
-    in->human = due ? frame : (const safety_skeleton_t *)0;
+    const bool due = (person != NULL) && sim_human_frame(person, (fw_real)tick * dt, dt, person_seq, frame);
+    in->human = due ? frame : NULL;
     in->target_valid = true;
     in->ack = false;
     in->new_goal = false;

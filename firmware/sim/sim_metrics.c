@@ -1,6 +1,8 @@
 /* sim_metrics.c - per-run metrics accumulated from telemetry (see sim_metrics.h). */
 #include "sim_metrics.h"
 
+#include <stddef.h>
+
 #include "fw_so3.h"
 
 static void hist_add(sim_hist_t *h, fw_real x)
@@ -11,8 +13,10 @@ static void hist_add(sim_hist_t *h, fw_real x)
     } else if (x > FW_R(1e-20)) {
         /* 10 bins per decade: bin = 1 + floor(10 (log10 x + 20)) */
         const fw_real b = FW_R(10.0) * (fw_log(x) / fw_log(FW_R(10.0)) + FW_R(20.0));
-        const fw_real c = fw_clamp(fw_floor(b), FW_R(0.0), (fw_real)(SIM_HIST_BINS - 1u));
+        const fw_real c = fw_clamp(fw_floor(b), FW_R(0.0), (fw_real)SIM_HIST_BINS - FW_R(1.0));
         bin = 1u + (uint32_t)c;
+    } else {
+        /* x <= 1e-20 (or NaN): bin 0 */
     }
     h->counts[bin]++;
     h->n++;
@@ -55,7 +59,7 @@ void sim_metrics_init(sim_metrics_t *m, fw_real dt)
 static sim_approach_t *open_approach(sim_metrics_t *m)
 {
     if (!m->in_approach || (m->n_approaches == 0u) || (m->n_approaches > SIM_MAX_APPROACHES)) {
-        return (sim_approach_t *)0;
+        return NULL;
     }
     return &m->approaches[m->n_approaches - 1u];
 }
@@ -81,7 +85,7 @@ static void add_approach(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ct
         m->n_approaches++;
     } else if (m->in_approach && (t->d_min > r_out)) {
         sim_approach_t *a = open_approach(m);
-        if (a != (sim_approach_t *)0) {
+        if (a != NULL) {
             a->t_end = t->t;
         }
         m->in_approach = false;
@@ -89,7 +93,7 @@ static void add_approach(sim_metrics_t *m, const fw_ctrl_cfg_t *cfg, const fw_ct
         /* no change */
     }
     sim_approach_t *a = open_approach(m);
-    if (a != (sim_approach_t *)0) {
+    if (a != NULL) {
         a->n_stops += stop ? 1u : 0u;
         a->ticks_hold += (t->mode == (uint8_t)SAFETY_MODE_HOLD) ? 1u : 0u;
         a->ticks_stop_band += ((t->sup_flags & SAFETY_FLAG_STOP_BAND) != 0u) ? 1u : 0u;
@@ -107,7 +111,7 @@ void sim_metrics_add_truth(sim_metrics_t *m, fw_real d_true)
     }
     m->d_true_min = fw_min(m->d_true_min, d_true);
     sim_approach_t *a = open_approach(m);
-    if (a != (sim_approach_t *)0) {
+    if (a != NULL) {
         a->d_true_min = fw_min(a->d_true_min, d_true);
     }
 }

@@ -68,7 +68,8 @@ static fw_status_t plan_from_rest(traj_lspb_t *l)
     l->plan = plan;
     l->sched = sched;
     if (l->ref_pending) { /* the move's plan: the rate its time scale k refers to */
-        l->sdot_ref = plan.q_v * (fw_real)((int64_t)plan.n_r * ((int64_t)plan.n_r + (int64_t)plan.n_h));
+        const int64_t quanta = (int64_t)plan.n_r * ((int64_t)plan.n_r + (int64_t)plan.n_h);
+        l->sdot_ref = plan.q_v * (fw_real)quanta;
         l->ref_pending = false;
     }
     state_rest(l, l->s);
@@ -200,7 +201,8 @@ static void advance(traj_lspb_t *l)
     if ((l->ticks_left == 0u) && (l->mode != TRAJ_MODE_SCALE)) { /* SCALE cruises on at a = 0 */
         if ((l->mode == TRAJ_MODE_BRAKE) && !(l->landing && (l->w == l->plan.W))) {
             l->mode = TRAJ_MODE_HOLD; /* u == 0 here by construction (traj_plan_brake) */
-            l->rest_len = l->landing ? ((fw_real)(l->plan.W - l->w) * l->plan.q_s) : FW_R(0.0);
+            const int64_t rest = l->plan.W - l->w; /* [quanta] */
+            l->rest_len = l->landing ? ((fw_real)rest * l->plan.q_s) : FW_R(0.0);
         } else {
             l->mode = TRAJ_MODE_DONE; /* u == 0 and w == W: s lands on 1 */
         }
@@ -214,7 +216,13 @@ static traj_lspb_phase_t phase_of(const traj_lspb_t *l)
     switch (l->mode) {
     case TRAJ_MODE_RUN:
     case TRAJ_MODE_SCALE:
-        ph = (l->a > 0) ? TRAJ_LSPB_ACCEL : ((l->a < 0) ? TRAJ_LSPB_DECEL : TRAJ_LSPB_CRUISE);
+        if (l->a > 0) {
+            ph = TRAJ_LSPB_ACCEL;
+        } else if (l->a < 0) {
+            ph = TRAJ_LSPB_DECEL;
+        } else {
+            ph = TRAJ_LSPB_CRUISE;
+        }
         break;
     case TRAJ_MODE_BRAKE:
     case TRAJ_MODE_FINISH:
@@ -358,7 +366,8 @@ fw_status_t traj_lspb_set_goal(traj_lspb_t *lspb, const fw_tf_t *T_B_goal)
         traj_plan_t plan; /* validate only: the plan is rebuilt when the hold is released */
         traj_sched_t sched;
         st = traj_plan_rest_to_rest(FW_R(0.0), FW_R(1.0), &lim, lspb->cfg.dt, &plan, &sched);
-        ref = plan.q_v * (fw_real)((int64_t)plan.n_r * ((int64_t)plan.n_r + (int64_t)plan.n_h));
+        const int64_t quanta = (int64_t)plan.n_r * ((int64_t)plan.n_r + (int64_t)plan.n_h);
+        ref = plan.q_v * (fw_real)quanta;
     }
     if (st != FW_OK) {
         return st;

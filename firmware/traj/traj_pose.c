@@ -40,7 +40,7 @@ static bool is_rotation(const fw_mat3_t *R)
     return (worst <= TRAJ_ROT_TOL) && (det > FW_R(0.0));
 }
 
-static bool tf_isfinite(const fw_tf_t *T)
+static bool pose_tf_isfinite(const fw_tf_t *T)
 {
     return fw_m3_isfinite(&T->R) && fw_v3_isfinite(T->p);
 }
@@ -50,7 +50,7 @@ fw_status_t traj_path_init(traj_path_t *path, const fw_tf_t *T_B_start, const fw
     FW_CHECK(path != NULL, FW_ERR_ARG);
     path_zero(path);
     FW_CHECK((T_B_start != NULL) && (T_B_goal != NULL), FW_ERR_ARG);
-    FW_CHECK(tf_isfinite(T_B_start) && tf_isfinite(T_B_goal), FW_ERR_NANINF);
+    FW_CHECK(pose_tf_isfinite(T_B_start) && pose_tf_isfinite(T_B_goal), FW_ERR_NANINF);
     FW_CHECK(is_rotation(&T_B_start->R) && is_rotation(&T_B_goal->R), FW_ERR_ARG);
     path->p0_B = T_B_start->p;
     path->dp_B = fw_v3_sub(T_B_goal->p, T_B_start->p);

@@ -22,6 +22,8 @@
  */
 #include "traj_internal.h"
 
+#include <stddef.h>
+
 #include "fw_fault.h"
 
 /* Lower targets tried when a speed change to the cap cannot land exactly (never seen; the
@@ -93,7 +95,8 @@ static void stop_now(traj_lspb_t *l, bool landing, traj_sched_t *sc)
     traj_lspb_start_sched(l, sc, (sc->ticks == 0u) ? TRAJ_MODE_HOLD : TRAJ_MODE_BRAKE);
     if ((sc->ticks == 0u) && landing) { /* already at rest: the landing is over */
         l->mode = (l->w == l->plan.W) ? TRAJ_MODE_DONE : TRAJ_MODE_HOLD;
-        l->rest_len = (fw_real)(l->plan.W - l->w) * l->plan.q_s;
+        const int64_t rest = l->plan.W - l->w; /* [quanta] */
+        l->rest_len = (fw_real)rest * l->plan.q_s;
         l->landing = false;
     }
 }
@@ -177,7 +180,7 @@ void traj_scale_stop(traj_lspb_t *l)
 
 fw_real traj_lspb_rate_ref(const traj_lspb_t *l)
 {
-    if ((l == (const traj_lspb_t *)0) || (l->mode == TRAJ_MODE_DONE) || (l->mode == TRAJ_MODE_INVALID)) {
+    if ((l == NULL) || (l->mode == TRAJ_MODE_DONE) || (l->mode == TRAJ_MODE_INVALID)) {
         return FW_R(0.0);
     }
     return l->sdot_ref;

@@ -128,7 +128,7 @@ static fw_status_t speed_down(int64_t e0, int64_t a, int64_t P, int64_t rho, tra
     }
     const int64_t h = E / p;
     const int64_t r = E % p;
-    if (h > (int64_t)(4u * TRAJ_LSPB_MAX_TICKS)) {
+    if (h > (4 * (int64_t)TRAJ_LSPB_MAX_TICKS)) {
         return FW_ERR_STATE;
     }
     traj_sched_add(sched, n_d - 1, a - rho, -step);
@@ -206,7 +206,9 @@ fw_status_t traj_plan_brake(const traj_plan_t *plan, const traj_lspb_lim_t *lim,
         return st;
     }
     /* §3.4.2 pause: sddot -> -sddot_max until sdot -> 0, at most rho per tick */
-    st = traj_plan_speed(bplan, u0 * (int64_t)k, a0 * (int32_t)k, 0, sched);
+    const int64_t k64 = (int64_t)k; /* the refinement factor in the types of u and a */
+    const int32_t k32 = (int32_t)k;
+    st = traj_plan_speed(bplan, u0 * k64, a0 * k32, 0, sched);
     if (st != FW_OK) {
         return st; /* cannot stop without reversing: never from a plan's own states */
     }

@@ -53,7 +53,7 @@ static bool duration_ticks(fw_real t, fw_real dt, uint32_t *n)
     return true;
 }
 
-static fw_status_t cfg_check(const traj_vfield_cfg_t *c)
+static fw_status_t vfield_cfg_check(const traj_vfield_cfg_t *c)
 {
     FW_CHECK(c != NULL, FW_ERR_ARG);
     const fw_real v[13] = {c->dt,      c->k,      c->v_max,   c->a_max,  c->d_lin,
@@ -89,7 +89,7 @@ fw_status_t traj_vfield_init(traj_vfield_t *vf, const traj_vfield_cfg_t *cfg)
     vf->n_dwell = 0u;
     vf->n_hold = 0u;
     vf->phase = TRAJ_VF_DONE; /* safe until the configuration is accepted */
-    const fw_status_t st = cfg_check(cfg);
+    const fw_status_t st = vfield_cfg_check(cfg);
     if (st != FW_OK) {
         return st;
     }
