@@ -25,6 +25,7 @@ PACKAGES=(
   valgrind                              # make bench: instruction counts per tick (callgrind)
   chromium                              # headless browser: tools/viz screenshots, the scene.html test
   libfcl-dev                            # make bench: the capsule distance against FCL (issue 15)
+  clang libclang-rt-14-dev              # make fuzz / make test: libFuzzer harnesses (-fsanitize=fuzzer)
 )
 
 missing=()
