@@ -67,19 +67,24 @@ MONITOR_BITS = {
     "MON_TICK": 1, "MON_OVERRUN": 2, "MON_STREAM": 4, "MON_ROBOT": 8,
     "MON_IK_FAIL": 16, "MON_SAT_PERSIST": 32, "MON_LEAK_EVT": 64, "MON_RESUME_OK": 128,
     "MON_QDDOT": 256, "MON_TRACK_ERR": 512, "MON_TARGET": 1024, "MON_SAFETY_ERR": 2048,
-    "MON_TASK_ERR": 4096,
+    "MON_TASK_ERR": 4096, "MON_TASK_STOPPED": 8192,
 }
 
 # Firmware defaults per scenario id (fw_ctrl_cfg_default, 1 ms) of scenario-file keys
 SCENARIO_DEFAULTS = {
     1: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
     2: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
     3: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
     4: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
     5: {"r_stop_m": 0.25, "r_release_m": 0.28, "accept_radius_m": 0.05, "vf_r_accept_m": 0.05,
-        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0},
+        "lspb_v_max_mps": 0.35, "vf_v_max_mps": 1.2, "joint_cap_radps": 1.0, "step_cap_deg": 6.0,
+        "r_caution_m": 0.4, "h_caution_m": 0.03},
 }

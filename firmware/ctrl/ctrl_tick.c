@@ -107,22 +107,42 @@ static fw_status_t start(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_real q
     return st;
 }
 
-/* A new goal from the task stream: refused (target invalid) outside the workspace. */
+/* The LSPB takes a new goal only at rest (§3.4.2: the new move starts from the current
+ * reference pose); a goal that arrives while it moves waits, and the move pauses for it. */
+static bool lspb_at_rest(const fw_ctrl_t *c)
+{
+    return (c->lspb.mode == TRAJ_MODE_HOLD) || (c->lspb.mode == TRAJ_MODE_DONE);
+}
+
+/* A new goal from the task stream, or the one waiting for the LSPB to come to rest: refused
+ * (target invalid) outside the workspace. An accepted goal ends an operator STOP. */
 static bool take_new_goal(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ctrl_in_t *in, const fw_tf_t *T)
 {
-    if (!in->new_goal) {
+    if (in->new_goal) {
+        if (ctrl_goal_check(cfg, in->new_goal_p_W) != FW_OK) {
+            return false;
+        }
+        c->T_B_goal = ctrl_goal_pose_B(cfg, in->new_goal_p_W, &T->R);
+        c->goal_pending = true;
+    }
+    if (!c->goal_pending) {
         return true;
     }
-    if (ctrl_goal_check(cfg, in->new_goal_p_W) != FW_OK) {
-        return false;
-    }
-    c->T_B_goal = ctrl_goal_pose_B(cfg, in->new_goal_p_W, &T->R);
+    bool ok = true;
     if (cfg->task == FW_CTRL_TASK_LSPB) {
-        /* §3.4.2: a new goal while held restarts from the current reference pose; while
-         * moving it is refused by traj (pause first), and the old move goes on. */
-        return traj_lspb_set_goal(&c->lspb, &c->T_B_goal) == FW_OK;
+        if (!lspb_at_rest(c)) {
+            return true; /* the move pauses (stage 5) and the goal waits for its rest */
+        }
+        ok = traj_lspb_set_goal(&c->lspb, &c->T_B_goal) == FW_OK;
+    } else {
+        ok = ctrl_task_start(c, cfg, T) == FW_OK;
     }
-    return ctrl_task_start(c, cfg, T) == FW_OK;
+    c->goal_pending = false;
+    if (ok) {
+        c->task_stopped = false;
+        c->completed = false;
+    }
+    return ok;
 }
 
 static void fill_ik_telemetry(const ik_out_t *io, fw_ctrl_telemetry_t *tel)
@@ -186,6 +206,9 @@ static void stage_kinematics(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, const fw_ct
     if (k->st == FW_OK) {
         k->st = kin_jacobian(&k->f, KIN_FRAME_BASE, &k->J);
     }
+    if (in->stop_task) {
+        c->task_stopped = true; /* operator STOP: latched until a new goal is accepted */
+    }
     k->target_ok = in->target_valid && (k->st == FW_OK) && take_new_goal(c, cfg, in, &k->f.T_B_T);
     k->mon |= k->target_ok ? 0u : FW_CTRL_MON_TARGET;
 }
@@ -227,7 +250,11 @@ static void stage_reference(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, f
 {
     if (k->st == FW_OK) {
         const ctrl_ssm_out_t ssm = ctrl_ssm_bound(c, cfg, &k->so, tel);
-        const fw_status_t st = ctrl_task_reference(c, cfg, &k->f.T_B_T, &k->so.sup, &ssm, k->raw, tel);
+        /* an operator STOP gates the task like a hold: the time law pauses along its path; so
+         * does a new goal that waits for the LSPB's rest */
+        safety_sup_out_t gate = k->so.sup;
+        gate.task_enabled = gate.task_enabled && !c->task_stopped && !c->goal_pending;
+        const fw_status_t st = ctrl_task_reference(c, cfg, &k->f.T_B_T, &gate, &ssm, k->raw, tel);
         k->mon |= (st != FW_OK) ? FW_CTRL_MON_TASK_ERR : 0u;
     }
 }
@@ -255,13 +282,14 @@ static void stage_ik(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k, fw_ctrl_
         ik_in_t iin;
         for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
             iin.q[i] = c->q_ref[i];
-            iin.qdot_rep[i] = cfg->repulsion_enabled ? k->so.rep.dq_bias[i] : FW_R(0.0);
+            /* a STOP is a standstill: no null-space motion either */
+            iin.qdot_rep[i] = (cfg->repulsion_enabled && !c->task_stopped) ? k->so.rep.dq_bias[i] : FW_R(0.0);
         }
         iin.J = k->J;
         for (uint32_t i = 0u; i < 6u; i++) {
             iin.xdot[i] = k->xdot[i];
         }
-        iin.posture_gain = k->so.sup.posture_gain;
+        iin.posture_gain = c->task_stopped ? FW_R(0.0) : k->so.sup.posture_gain;
         iin.leak_frac_active = (k->so.sup.mode == SAFETY_MODE_RECOVERY);
         k->st_ik = ik_step(&c->ik, &cfg->ik, &iin, &k->iout);
         fill_ik_telemetry(&k->iout, tel);
@@ -296,6 +324,7 @@ static void stage_monitors(fw_ctrl_t *c, const fw_ctrl_cfg_t *cfg, tick_t *k)
     c->sat_run = saturated ? ((c->sat_run < UINT32_MAX) ? c->sat_run + 1u : c->sat_run) : 0u;
     k->mon |= (c->sat_run >= cfg->n_sat_persist) ? FW_CTRL_MON_SAT_PERSIST : 0u;
     k->mon |= (k->motion_ok && (k->iout.leak_post > cfg->ik.leak_thr)) ? FW_CTRL_MON_LEAK_EVT : 0u;
+    k->mon |= c->task_stopped ? FW_CTRL_MON_TASK_STOPPED : 0u;
     fw_real track_err = FW_R(0.0);
     for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
         track_err = fw_max(track_err, fw_fabs(c->q_ref[i] - k->q_meas[i]));
