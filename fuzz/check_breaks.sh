@@ -12,17 +12,21 @@ want=("$@")
 copy=${BREAK_TREE:-build/fuzz-breaks/tree}
 mkdir -p "$copy" build/fuzz-breaks/logs
 # a pristine copy of the committed tree plus the working changes of the files patches touch
-git archive HEAD | tar -x -C "$copy"
+# -m: the files get the time of extraction, so nothing built earlier in the copy (perhaps from a
+# patched file) is taken as up to date
+git archive HEAD | tar -x -m -C "$copy"
 for f in $(git diff --name-only HEAD); do [[ -f $f ]] && cp "$f" "$copy/$f"; done
 passed=0 failed=0
-while IFS=$'\t' read -r name harness text; do
+while IFS=$'\t' read -r name harness text extra; do
   [[ $name == \#* || -z $name ]] && continue
   if [[ ${#want[@]} -gt 0 && ! " ${want[*]} " == *" $name "* ]]; then continue; fi
   log="build/fuzz-breaks/logs/$name.log"
   if ! patch -s -d "$copy" -p1 < "fuzz/breaks/$name.patch"; then
     echo "break $name: patch does not apply"; failed=$((failed + 1)); continue
   fi
-  if ! make -s -C "$copy" -j2 "build/fuzz/bin/$harness" >"$log.build" 2>&1; then
+  # a harness built with extra flags (FUZZ_EXTRA=...) is rebuilt from scratch and again after
+  [[ -n ${extra:-} ]] && rm -f "$copy/build/fuzz/obj/fuzz/harness/fuzz_$harness.o"
+  if ! make -s -C "$copy" -j2 ${extra:-} "build/fuzz/bin/$harness" >"$log.build" 2>&1; then
     echo "break $name: build failed (see $log.build)"; failed=$((failed + 1))
   else
     work=$(mktemp -d)
@@ -42,6 +46,7 @@ while IFS=$'\t' read -r name harness text; do
     rm -rf "$work"
   fi
   patch -s -R -d "$copy" -p1 < "fuzz/breaks/$name.patch"
+  [[ -n ${extra:-} ]] && rm -f "$copy/build/fuzz/obj/fuzz/harness/fuzz_$harness.o"
 done < fuzz/breaks/index.tsv
 echo "breaks: $passed passed, $failed failed"
 [[ $failed -eq 0 ]]

@@ -137,6 +137,11 @@ def main():
     write("tick", "s4_quiet", bytes([3, 2]) + bytes([0, 3] + [8] * 60) * 30)
     write("tick", "s4_person_near", bytes([3, 2]) + (bytes([4, 3] + [8] * 56 + [1, 0] + [8] * 99)) * 30)
     write("tick", "s1_fault_ack", bytes([0x10, 1]) + (bytes([0x00, 3] + [0] * 56) + bytes([0x10, 3] + [8] * 56)) * 15)
+    # warm starts (setup bit 0x20; S3 = 0x20, S1 at 5 ms = 0x28): the robot moves when the script starts
+    write("tick", "warm_s3_quiet", bytes([0x20, 2]) + bytes([0, 3] + [8] * 56) * 30)
+    write("tick", "warm_s1_5ms_robot_nan", bytes([0x28, 2]) + bytes([0, 3] + [8] * 56) * 5 + bytes([0, 3, 0] + [8] * 55)
+          + bytes([0, 3] + [8] * 56) * 20)
+    write("tick", "warm_s3_person_near", bytes([0x20, 2]) + bytes([4, 3] + [8] * 56 + [1, 0] + [8] * 99) * 20)
     write("tick", "s5_overrun", bytes([4, 4]) + bytes([0x80, 3, 0, 0, 0, 0, 0, 0x10, 0, 0] + [8] * 56) * 20)
     importer_seeds()
     return 0

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# fuzz/run.sh SECONDS TARGET... - run each fuzz target for SECONDS, one after the other, one
-# process each (-jobs=1 -workers=1 is libFuzzer's default of a single run: the machine is
-# shared). Called by `make fuzz` (mk/fuzz.mk), which builds the binaries first.
+# fuzz/run.sh SECONDS TARGET... - run each fuzz target for SECONDS (or FUZZ_RUNS executions,
+# whichever comes first), one after the other, one process each (a single in-process run, the
+# same as -jobs=1 -workers=1 without its fork and log files: the machine
+# is shared). Called by `make fuzz` (mk/fuzz.mk), which builds the binaries first.
 #
 # Per target: the working corpus $FUZZ_DIR/corpus/<t>/ (new inputs land there) seeded by
 # fuzz/corpus/<t>/, crashes in $FUZZ_DIR/artifacts/<t>/, the log $FUZZ_DIR/logs/<t>.log and one
@@ -20,8 +21,10 @@ status=0
 for t in "$@"; do
   work="$FUZZ_DIR/corpus/$t" art="$FUZZ_DIR/artifacts/$t/" log="$FUZZ_DIR/logs/$t.log"
   mkdir -p "$work" "$art" "fuzz/regressions/$t"
-  args=(-max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
-        -artifact_prefix="$art" "$work" "fuzz/corpus/$t")
+  # one in-process run (no -jobs: libFuzzer would fork workers and log to fuzz-N.log)
+  args=(-max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
+  [[ -n ${FUZZ_RUNS:-} ]] && args+=(-runs="$FUZZ_RUNS") # stop after that many executions (or SECONDS)
+  args+=(-artifact_prefix="$art" "$work" "fuzz/corpus/$t")
   start=$(date +%s)
   case $t in
     py_*) PYTHONPATH=tools "$VENV_PY" fuzz/py/fuzz_traces.py "${t#py_}" "${args[@]}" >"$log" 2>&1 ;;

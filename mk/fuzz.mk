@@ -6,7 +6,8 @@
 #                                  other, one process (-jobs=1 -workers=1: the machine is shared);
 #                                  the working corpus grows in $(BUILD)/fuzz/corpus/<target>/, a
 #                                  crash lands in $(BUILD)/fuzz/artifacts/<target>/ and fails the run
-#   make fuzz FUZZ_TARGETS=tick    only those targets; FUZZ_SECONDS=20 is CI's short run
+#   make fuzz FUZZ_TARGETS=tick    only those targets; FUZZ_SECONDS=20 is CI's short run;
+#                                  FUZZ_RUNS=10000000 stops a target after that many executions
 #   make fuzz-build                the binaries only: $(BUILD)/fuzz/bin/<target> (libFuzzer) and
 #                                  $(BUILD)/fuzz/bin/<target>-replay (the same harness without the
 #                                  fuzzer's main: replays files, fuzz/harness/standalone_main.c)
@@ -19,6 +20,7 @@
 include mk/lcmtypes.mk
 
 FUZZ_SECONDS ?= 600
+FUZZ_RUNS    ?=
 FUZZ_CC      ?= clang
 FUZZ_CXX     ?= clang++
 FUZZ_DIR     := $(BUILD)/fuzz
@@ -32,7 +34,9 @@ FUZZ_SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omi
 FUZZ_INST     := -fsanitize=fuzzer-no-link $(FUZZ_SAN)
 FUZZ_INC      := $(FW_INC) -Ifirmware/port/host -Ifirmware/port/host/fw_host -I$(LCMTYPES_DIR)/c -Ilcmtypes \
                  -Itools/fwcli -Itools/replay -Ifuzz/harness -I.
-FUZZ_CFLAGS   := -std=c11 -O1 -g -ffp-contract=off -fno-math-errno $(FUZZ_INST) $(FUZZ_INC)
+# FUZZ_EXTRA: extra flags of a harness build (fuzz/check_breaks.sh: -DFUZZ_SKIP_I3)
+FUZZ_EXTRA    ?=
+FUZZ_CFLAGS   := -std=c11 -O1 -g -ffp-contract=off -fno-math-errno $(FUZZ_INST) $(FUZZ_INC) $(FUZZ_EXTRA)
 FUZZ_CXXFLAGS := -std=c++17 -O1 -g -ffp-contract=off $(FUZZ_INST) $(FUZZ_INC) -isystem /usr/include/eigen3
 # the harnesses themselves: warnings are errors
 FUZZ_HARNESS_WARN := -Wall -Wextra -Werror
@@ -128,7 +132,7 @@ fuzz-build: check-deps $(FUZZ_BINS) $(FUZZ_REPLAY_BINS)
 
 fuzz: check-deps $(BUILD)/venv/.stamp
 	@$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_BINS)
-	@FUZZ_DIR=$(FUZZ_DIR) VENV_PY=$(BUILD)/venv/bin/python fuzz/run.sh $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+	@FUZZ_DIR=$(FUZZ_DIR) VENV_PY=$(BUILD)/venv/bin/python FUZZ_RUNS=$(FUZZ_RUNS) fuzz/run.sh $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 # make test: the regression inputs and seeds through the replay binaries (after the CMocka tests)
 ifneq ($(FW_FULL),)

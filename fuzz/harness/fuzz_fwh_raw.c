@@ -13,6 +13,7 @@
 #include <stdlib.h>
 
 #include "fuzz_fwh_common.h"
+#include "fw_fault.h"
 #include "hrc_crc.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -21,6 +22,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static fwh_out_t out;
     static uint8_t key[HRC_AUTH_KEY_SIZE];
     memcpy(&h, fuzz_fwh_template(), sizeof h);
+    fw_fault_clear(); /* the fault log is global: each input starts with an empty one */
     fuzz_test_key(key);
     fuzz_hal_set(0u, 1000u);
     size_t p = 0;

@@ -22,6 +22,7 @@
 #include "drake_lcmt_panda_status.h"
 #include "fuzz_bytes.h"
 #include "fuzz_fwh_common.h"
+#include "fw_fault.h"
 #include "hrc_crc.h"
 #include "hrc_lcmt_human_skeleton.h"
 #include "hrc_lcmt_task_command.h"
@@ -109,6 +110,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static uint8_t key[HRC_AUTH_KEY_SIZE];
     static uint8_t buf[MAX_MSG];
     memcpy(&h, fuzz_fwh_template(), sizeof h);
+    fw_fault_clear(); /* the fault log is global: each input starts with an empty one */
     fuzz_test_key(key);
     fuzz_bytes_t b = {data, size};
     fuzz_hal_set(fb_u32(&b), 1000u);
@@ -219,9 +221,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 FUZZ_REQUIRE(genuine, "a task command without a correct tag was accepted");
                 FUZZ_REQUIRE(m.cell_id == h.cfg.cell_id && m.source_id == h.cfg.task_source, "cell %d source %d",
                              (int)m.cell_id, (int)m.source_id);
-                FUZZ_REQUIRE(m.command == 0 || m.command == 1, "command %d accepted", (int)m.command);
+                FUZZ_REQUIRE(m.command >= 0 && m.command <= 2, "command %d accepted", (int)m.command);
             }
-            if (genuine && (m.command == 0 || m.command == 1)) {
+            if (genuine && (m.command >= 0 && m.command <= 2)) { /* NONE, START, STOP */
                 check_seq(&task, h.cfg.seq_window, m.seq, r);
             }
             task.seq = (m.seq < INT64_MAX) ? m.seq + 1 : m.seq;

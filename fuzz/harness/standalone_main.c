@@ -99,7 +99,9 @@ int main(int argc, char **argv)
         if (d != NULL) {
             closedir(d);
         }
-        qsort(names, n, sizeof *names, by_name);
+        if (n > 1u) {
+            qsort(names, n, sizeof *names, by_name);
+        }
         for (size_t k = 0; k < n; k++) {
             struct stat fs;
             if (stat(names[k], &fs) == 0 && S_ISREG(fs.st_mode)) {
