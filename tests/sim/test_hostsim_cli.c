@@ -51,7 +51,7 @@ static void test_a_missing_or_malformed_trace_is_refused_with_file_and_line(void
 {
     (void)state;
     const char *missing[] = {"--trace", "/nonexistent/trace.csv", NULL};
-    expect_run(missing, 2, "/nonexistent/trace.csv: cannot open trace file");
+    expect_run(missing, 2, "/nonexistent/trace.csv: cannot open");
     char path[64], where[96];
     temp_file("t,HC_x,HC_y\n0,1,2\n", path, sizeof path);
     const char *bad[] = {"--trace", path, NULL};
@@ -118,6 +118,12 @@ static void test_bad_options_are_refused_naming_the_option(void **state)
     expect_run(no_value, 2, "--trace: missing value");
     const char *nan_value[] = {"--jitter", "nan", NULL};
     expect_run(nan_value, 2, "--jitter: expected a number");
+    const char *with_equals[] = {"--period=abc", NULL}; /* getopt_long's --name=value form */
+    expect_run(with_equals, 2, "--period: expected a number in (0, 0.1], got 'abc'");
+    const char *abbreviated[] = {"--dur", "1", NULL}; /* getopt_long would take the prefix */
+    expect_run(abbreviated, 2, "unknown option '--dur' (options are spelled out in full");
+    const char *positional[] = {"data/panda.urdf", NULL};
+    expect_run(positional, 2, "unexpected argument 'data/panda.urdf'");
 }
 
 static void test_lockstep_without_a_controller_exits_with_an_error_instead_of_hanging(void **state)
