@@ -48,6 +48,9 @@ static void test_malformed_files_are_refused_with_file_and_line(void **state)
     expect(HEADER ROW("0.0", "1,2,3", "2"), "b.csv:2: valid must be 1 or 0");
     expect(HEADER ROW("0.0", "1,2,3", "1") "\n" ROW("0.1", "1,2,3", "1"), "b.csv:3: empty line inside the trace");
     expect(HEADER, "no frames");
+    /* found by the fuzzer: t = 5.6e86 was accepted and its stamp wrapped to INT64_MIN */
+    expect(HEADER ROW("0.0", "1,2,3", "1") ROW("5.55556e+86", "1,2,3", "1"), "b.csv:3: t = 5.55556e+86 outside");
+    expect(HEADER ROW("-1000001", "1,2,3", "1"), "b.csv:2: t = -1000001 outside +-1e+06 s");
 }
 
 static void test_the_committed_traces_load(void **state)

@@ -128,6 +128,10 @@ int trace_parse(const char *name, const char *text, trace_t *out, char *err, siz
             trace_free(out);
             return fail(err, err_len, name, line_no, "t is not a finite number");
         }
+        if (fabs(fr.t) > TRACE_T_MAX_S) { /* the stamp (t + phase) * 1e6 must fit an int64 [us] */
+            trace_free(out);
+            return fail(err, err_len, name, line_no, "t = %.9g outside +-%g s", fr.t, TRACE_T_MAX_S);
+        }
         if (out->n > 0 && !(fr.t > out->frames[out->n - 1].t)) {
             trace_free(out);
             return fail(err, err_len, name, line_no, "t = %g does not increase", fr.t);

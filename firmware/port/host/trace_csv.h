@@ -6,7 +6,7 @@
  * LE LW RS RE RW ABD SPINE), one row per skeleton frame: t [s], joint positions [m, world W],
  * valid (1/0). Rows must be in strictly increasing t. A row with valid = 0 or an empty / NaN
  * cell is an invalid frame (kept, flagged), not an error; a bad header, a wrong column count,
- * junk in a cell or a non-increasing t is an error with file:line.
+ * junk in a cell, a non-increasing t or |t| > TRACE_T_MAX_S is an error with file:line.
  */
 #ifndef TRACE_CSV_H
 #define TRACE_CSV_H
@@ -20,6 +20,11 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Largest |t| of a row [s] (about 11.6 days): with the scenario's phase (|phase_s| <= 600 s) the
+ * skeleton stamp (t + phase) * 1e6 us stays far inside int64 (found by fuzz/harness/fuzz_trace_csv.c:
+ * t = 5.6e86 wrapped the stamp to INT64_MIN; fuzz/regressions/trace_csv/). */
+#define TRACE_T_MAX_S 1.0e6
 
 /* The joints' names in the header, in column order (HC SC HEAD LS LE LW RS RE RW ABD SPINE). */
 extern const char *const trace_joint_names[SAFETY_NUM_SKEL_JOINTS];
