@@ -4,9 +4,10 @@
 # same as -jobs=1 -workers=1 without its fork and log files: the machine
 # is shared). Called by `make fuzz` (mk/fuzz.mk), which builds the binaries first.
 #
-# Per target: the working corpus $FUZZ_DIR/corpus/<t>/ (new inputs land there) seeded by
-# fuzz/corpus/<t>/, crashes in $FUZZ_DIR/artifacts/<t>/, the log $FUZZ_DIR/logs/<t>.log and one
-# summary line in $FUZZ_DIR/summary.txt: executions, corpus size, cov and ft (libFuzzer's final
+# Binaries in $FUZZ_DIR/bin/. Per target, under $FUZZ_WORK (default $FUZZ_DIR; make fuzz-long:
+# $FUZZ_DIR/long): the working corpus corpus/<t>/ (new inputs land there) seeded by
+# fuzz/corpus/<t>/, crashes in artifacts/<t>/, the log logs/<t>.log and one summary line in
+# summary.txt: executions, corpus size, cov and ft (libFuzzer's final
 # coverage counters), seconds, crashes. Exits non-zero if any target crashed, timed out, ran out
 # of memory or printed a sanitizer report.
 set -uo pipefail
@@ -14,12 +15,13 @@ cd "$(dirname "$0")/.."
 secs=${1:?usage: fuzz/run.sh SECONDS TARGET...}
 shift
 FUZZ_DIR=${FUZZ_DIR:-build/fuzz}
+FUZZ_WORK=${FUZZ_WORK:-$FUZZ_DIR}
 VENV_PY=${VENV_PY:-build/venv/bin/python}
-mkdir -p "$FUZZ_DIR/logs"
-summary="$FUZZ_DIR/summary.txt"
+mkdir -p "$FUZZ_WORK/logs"
+summary="$FUZZ_WORK/summary.txt"
 status=0
 for t in "$@"; do
-  work="$FUZZ_DIR/corpus/$t" art="$FUZZ_DIR/artifacts/$t/" log="$FUZZ_DIR/logs/$t.log"
+  work="$FUZZ_WORK/corpus/$t" art="$FUZZ_WORK/artifacts/$t/" log="$FUZZ_WORK/logs/$t.log"
   mkdir -p "$work" "$art" "fuzz/regressions/$t"
   # one in-process run (no -jobs: libFuzzer would fork workers and log to fuzz-N.log)
   args=(-max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
@@ -39,7 +41,10 @@ for t in "$@"; do
   files=$(find "$work" -type f | wc -l)
   crashes=$(find "$art" -type f | wc -l)
   reports=$(grep -cE 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:|fuzz invariant broken' "$log")
-  line="fuzz $t: execs ${execs:-?} corpus $files cov ${cov:-?} ft ${ft:-?} time ${took}s crashes $crashes reports $reports rc $rc"
+  rate=$(grep -oE 'stat::average_exec_per_sec: +[0-9]+' "$log" | tail -n 1 | awk '{print $2}')
+  timeouts=$(grep -c 'ERROR: libFuzzer: timeout' "$log")
+  line="fuzz $t: execs ${execs:-?} exec/s ${rate:-?} corpus $files cov ${cov:-?} ft ${ft:-?} time ${took}s"
+  line+=" crashes $crashes timeouts $timeouts reports $reports rc $rc ($(date -u +%FT%TZ), $(git rev-parse --short HEAD 2>/dev/null))"
   echo "$line" | tee -a "$summary"
   if [[ $rc -ne 0 || $crashes -ne 0 || $reports -ne 0 ]]; then
     status=1

@@ -8,6 +8,11 @@
 #                                  crash lands in $(BUILD)/fuzz/artifacts/<target>/ and fails the run
 #   make fuzz FUZZ_TARGETS=tick    only those targets; FUZZ_SECONDS=20 is CI's short run;
 #                                  FUZZ_RUNS=10000000 stops a target after that many executions
+#   make fuzz-long                 the long run of fuzz/results.md: every C target until
+#                                  FUZZ_LONG_RUNS executions (1e7) or FUZZ_LONG_SECONDS (1800) each,
+#                                  whichever comes first, under nice -n 19, one at a time; its own
+#                                  working corpus and logs in $(BUILD)/fuzz/long/, one line per
+#                                  target in $(BUILD)/fuzz/long/summary.txt
 #   make fuzz-build                the binaries only: $(BUILD)/fuzz/bin/<target> (libFuzzer) and
 #                                  $(BUILD)/fuzz/bin/<target>-replay (the same harness without the
 #                                  fuzzer's main: replays files, fuzz/harness/standalone_main.c)
@@ -127,12 +132,21 @@ FUZZ_DEP_OBJS := $(call fuzz_obj,$(FW_SRCS) $(FUZZ_PORT_SRCS) fuzz/harness/stand
 FUZZ_BINS        := $(addprefix $(FUZZ_DIR)/bin/,$(FUZZ_C_TARGETS))
 FUZZ_REPLAY_BINS := $(addsuffix -replay,$(FUZZ_BINS))
 
-.PHONY: fuzz fuzz-build
+FUZZ_LONG_RUNS    ?= 10000000
+FUZZ_LONG_SECONDS ?= 1800
+FUZZ_LONG_TARGETS ?= $(FUZZ_C_TARGETS)
+
+.PHONY: fuzz fuzz-long fuzz-build
 fuzz-build: check-deps $(FUZZ_BINS) $(FUZZ_REPLAY_BINS)
 
 fuzz: check-deps $(BUILD)/venv/.stamp
 	@$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_BINS)
 	@FUZZ_DIR=$(FUZZ_DIR) VENV_PY=$(BUILD)/venv/bin/python FUZZ_RUNS=$(FUZZ_RUNS) fuzz/run.sh $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+fuzz-long: check-deps $(BUILD)/venv/.stamp
+	@$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_BINS)
+	@FUZZ_DIR=$(FUZZ_DIR) FUZZ_WORK=$(FUZZ_DIR)/long VENV_PY=$(BUILD)/venv/bin/python FUZZ_RUNS=$(FUZZ_LONG_RUNS) \
+	  nice -n 19 fuzz/run.sh $(FUZZ_LONG_SECONDS) $(FUZZ_LONG_TARGETS)
 
 # make test: the regression inputs and seeds through the replay binaries (after the CMocka tests)
 ifneq ($(FW_FULL),)
