@@ -10,7 +10,7 @@
  * following its command with the person far away, computed once per configuration and copied):
  * the short script then acts on a robot that moves (stops, faults, overruns at speed).
  *
- * Invariants after every tick (DESIGN section 3, ctrl.h; the Panda limits of panda_model.h):
+ * Invariants after every tick (docs/DESIGN.md §3 and §8.8, ctrl.h; the Panda limits of panda_model.h):
  *   I1 the command is finite (q_cmd, dq_cmd);
  *   I2 every joint rate |dq_cmd_i| <= dq_max_i;
  *   I3 every joint acceleration |dq_cmd_i - dq_prev_i| / dt <= ddq_max_i;
