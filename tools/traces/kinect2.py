@@ -29,7 +29,7 @@ import numpy as np
 
 from . import align, mapping
 from .progress import Progress, add_common, make_parser, run
-from .trace_io import Trace, write_trace
+from .trace_io import MAX_ABS_COORD, Trace, write_trace
 
 TOOL = "traces.kinect2"
 STATES = {"0": 0, "1": 1, "2": 2, "nottracked": 0, "inferred": 1, "tracked": 2}
@@ -50,6 +50,8 @@ def _coord(path, lineno, name, cell):
         raise ValueError(f"{path}:{lineno}: column {name}: {cell!r} is not a number") from None
     if math.isinf(v):
         raise ValueError(f"{path}:{lineno}: column {name}: {cell!r} is not finite")
+    if abs(v) > MAX_ABS_COORD:  # camera space is metres; found by fuzz/py (fuzz/regressions/py_kinect2/)
+        raise ValueError(f"{path}:{lineno}: column {name}: {cell!r} is beyond +-{MAX_ABS_COORD:g} m (not metres?)")
     return v
 
 

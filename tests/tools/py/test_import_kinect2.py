@@ -126,5 +126,13 @@ def test_a_malformed_kinect_csv_is_refused_with_file_and_line(tmp_path, edit, me
     assert message in str(e.value) and str(e.value).startswith(str(src)), str(e.value)
 
 
+def test_a_coordinate_beyond_50_m_is_refused_with_file_and_line(tmp_path):
+    # found by the fuzzer: 61050 m passed the reader and failed the trace's own check later
+    src = write_csv(tmp_path / "k.csv", [{"t": 0.0}, {"t": 0.1, "offset": 61050.0}])
+    with pytest.raises(ValueError) as e:
+        kinect2.main([str(src), "-o", str(tmp_path / "o.csv"), "--quiet"])
+    assert str(e.value).startswith(f"{src}:3: column ") and "beyond +-50 m" in str(e.value), str(e.value)
+
+
 def test_the_joint_type_list_is_the_sdk_s_25_joints():
     assert len(KINECT2_JOINTS) == 25 and KINECT2_JOINTS[0] == "SpineBase" and KINECT2_JOINTS[20] == "SpineShoulder"
