@@ -24,6 +24,7 @@ PACKAGES=(
   qemu-system-arm                       # golden vectors on an emulated Cortex-M7 (MPS2-AN500)
   valgrind                              # make bench: instruction counts per tick (callgrind)
   chromium                              # headless browser: tools/viz screenshots, the scene.html test
+  clang libclang-rt-14-dev              # make fuzz / make test: libFuzzer harnesses (-fsanitize=fuzzer)
 )
 
 missing=()

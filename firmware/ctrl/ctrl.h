@@ -80,7 +80,7 @@ typedef enum {
     X(TASK_ERR, 12, "the reference sample or the task twist failed: zero twist this tick")  \
     X(TASK_STOPPED, 13, "an operator STOP holds the task: standstill until a new goal")
 
-#define FW_CTRL_MON_ENUM_(name, bit, what) FW_CTRL_MON_##name = (1u << (bit)),
+#define FW_CTRL_MON_ENUM_(name, bit, what) FW_CTRL_MON_##name = ((uint32_t)1u << (bit)),
 enum { FW_CTRL_MON_LIST(FW_CTRL_MON_ENUM_) };
 #undef FW_CTRL_MON_ENUM_
 #define FW_CTRL_MON_COUNT_(name, bit, what) +1
