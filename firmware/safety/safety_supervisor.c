@@ -58,6 +58,11 @@ typedef struct {
     gain_kind_t gain;   /* posture_gain law */
 } mode_row_t;
 
+/* Per-mode outputs (§2.5.3): the task, speed and gain columns of SAFETY_MODE_LIST (safety.h);
+ * file scope: outputs() and the stop-go guard in safety_sup_step() read it. */
+#define MODE_ROW_(name, task, speed, gain, moves) {(task), SPEED_##speed, GAIN_##gain},
+static const mode_row_t MODE_TABLE[SAFETY_MODE_COUNT] = {SAFETY_MODE_LIST(MODE_ROW_)};
+#undef MODE_ROW_
 
 static uint32_t sat_inc(uint32_t x) { return (x < UINT32_MAX) ? (x + 1u) : x; }
 
@@ -247,10 +252,6 @@ static void outputs(const safety_sup_cfg_t *cfg, const safety_sup_state_t *n, sa
                     safety_cause_t why, safety_cause_t fault, const bands_t *b,
                     const safety_sup_in_t *in, safety_sup_out_t *out)
 {
-    /* Per-mode outputs (§2.5.3): the task, speed and gain columns of SAFETY_MODE_LIST (safety.h). */
-#define MODE_ROW_(name, task, speed, gain, moves) {(task), SPEED_##speed, GAIN_##gain},
-    static const mode_row_t MODE_TABLE[SAFETY_MODE_COUNT] = {SAFETY_MODE_LIST(MODE_ROW_)};
-#undef MODE_ROW_
     const mode_row_t *row = &MODE_TABLE[n->mode];
     const bool reshape = (cfg->hold_policy == SAFETY_HOLD_RESHAPE);
     const fw_real ramp = septic((fw_real)n->ticks_in_mode / (fw_real)cfg->t_rec_ticks);

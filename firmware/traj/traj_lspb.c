@@ -396,7 +396,8 @@ fw_status_t traj_lspb_halt(traj_lspb_t *lspb)
     }
     /* s stays where the last tick put it; the rest of the move is re-planned from (s, 0) on
      * release, exactly as after a pause's own stop (a landing keeps its exact rest length). */
-    l->rest_len = l->landing ? ((fw_real)(l->plan.W - l->w) * l->plan.q_s) : FW_R(0.0);
+    const int64_t rest = l->plan.W - l->w; /* [quanta] */
+    l->rest_len = l->landing ? ((fw_real)rest * l->plan.q_s) : FW_R(0.0);
     l->landing = false;
     l->mode = TRAJ_MODE_HOLD;
     l->u = 0;
