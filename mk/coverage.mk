@@ -20,7 +20,7 @@ COV_OUT   ?= $(COV_BUILD)/report
 COV_FLAGS := -O0 --coverage
 COV_TEST_SRCS := $(FW_TEST_SRCS) $(filter tests/port/%,$(TEST_C_SRCS))
 
-$(eval $(call VARIANT,cov,$(COV_FLAGS),$(COV_FLAGS),--coverage,$(COV_TEST_SRCS),$(COV_BUILD)/libfwport.a))
+$(eval $(call VARIANT,cov,$(COV_FLAGS),$(COV_FLAGS),--coverage $(PORT_LIBS),$(COV_TEST_SRCS),$(COV_BUILD)/libfwport.a))
 
 # The host port library with coverage (more specific than the variant's firmware/% rule). At -O0
 # gcc's -Wformat-truncation sees no bound on a path snprintf copies (scenario.c checks the length

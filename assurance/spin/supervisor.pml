@@ -305,9 +305,8 @@ active proctype supervisor()
         :: i_ack = false;
         :: i_ack = true;
         fi;
-        sup_step();
-        observe();
-        ticked = true;
+        /* the step itself is deterministic: one transition of the model (d_step) */
+        d_step { sup_step(); observe(); ticked = true; }
     }
     od
 }
