@@ -1,7 +1,7 @@
 /*
  * assurance/spin/supervisor.pml - the supervisor's transition function (safety_sup_step,
  * firmware/safety/safety_supervisor.c) as a Promela model, with its LTL properties
- * (issue 17 item 4; DESIGN 8, 12.4; REQ-SUP-* in docs/requirements.md).
+ * (issue 17 item 4; docs/DESIGN.md §8.8, §12.4; REQ-SUP-* in docs/requirements.md).
  *
  * Abstraction
  *   - distances: the four bands the supervisor compares against, as booleans of this tick:
@@ -311,22 +311,28 @@ active proctype supervisor()
     od
 }
 
-/* ---- properties (REQ ids of docs/requirements.md) */
+/* ---- properties (with the REQ ids of docs/requirements.md they verify) */
 #define TASK_MODE ((mode == SAFETY_MODE_TRACK) || (mode == SAFETY_MODE_CAUTION) || (mode == SAFETY_MODE_RECOVERY))
 
-/* REQ-SUP-002: in the stop band the task is off and the mode is HOLD (FAULT outranks it) on
- * that very tick; from any mode but FAULT, a clean stop-band tick gives HOLD */
+/* In the stop band the task is off and the mode is HOLD (FAULT outranks it) on that very tick;
+ * from any mode but FAULT, a clean stop-band tick gives HOLD.
+ * verifies: REQ-SUP-001, REQ-SUP-002, REQ-VER-002 */
 ltl p_stop { [] (ticked -> (i_stop -> (!o_task && ((mode == SAFETY_MODE_HOLD) || (mode == SAFETY_MODE_FAULT))))) }
 ltl p_stop_hold { [] (ticked -> ((i_stop && !in_fault && (from != SAFETY_MODE_FAULT)) -> (mode == SAFETY_MODE_HOLD))) }
-/* REQ-SUP-003: HOLD -> RECOVERY only after T_REL consecutive clean ticks at the release radius */
+/* HOLD -> RECOVERY only after T_REL consecutive clean ticks at the release radius
+ * verifies: REQ-SUP-003, REQ-VER-002 */
 ltl p_release { [] (ticked -> (((from == SAFETY_MODE_HOLD) && (mode == SAFETY_MODE_RECOVERY)) -> (obs_clear >= T_REL))) }
-/* REQ-SUP-007: a fault input gives FAULT on the same tick */
+/* a fault input gives FAULT on the same tick
+ * verifies: REQ-SUP-006, REQ-VER-002 */
 ltl p_fault_entry { [] (ticked -> (in_fault -> (mode == SAFETY_MODE_FAULT))) }
-/* REQ-SUP-008: FAULT is left only into HOLD, after T_FC clean ticks and, if required, an ack */
+/* FAULT is left only into HOLD, after T_FC clean ticks and, if required, an ack
+ * verifies: REQ-SUP-007, REQ-VER-002 */
 ltl p_fault_exit { [] (ticked -> (((from == SAFETY_MODE_FAULT) && (mode != SAFETY_MODE_FAULT)) -> ((mode == SAFETY_MODE_HOLD) && (obs_clean >= T_FC) && (!c_ackreq || obs_ack)))) }
-/* REQ-SUP-010: motion only in TRACK, CAUTION, RECOVERY, never on a fault tick */
+/* motion only in TRACK, CAUTION, RECOVERY, never on a fault tick or in the stop band
+ * verifies: REQ-SUP-001, REQ-VER-002 */
 ltl p_task { [] (ticked -> (o_task -> (TASK_MODE && !in_fault && !i_stop))) }
-/* REQ-SUP-009: monotonic escalation: RECOVERY only from HOLD; TRACK only from CAUTION or RECOVERY */
+/* monotonic escalation: RECOVERY only from HOLD; TRACK only from CAUTION or RECOVERY
+ * verifies: REQ-SUP-008, REQ-VER-002 */
 ltl p_escalation { [] (ticked -> (((mode == SAFETY_MODE_RECOVERY) && (from != SAFETY_MODE_RECOVERY) -> (from == SAFETY_MODE_HOLD)) && ((mode == SAFETY_MODE_TRACK) && (from != SAFETY_MODE_TRACK) -> ((from == SAFETY_MODE_CAUTION) || (from == SAFETY_MODE_RECOVERY))))) }
 /* no livelock of the model: ticks keep completing */
 ltl p_live { [] <> ticked }

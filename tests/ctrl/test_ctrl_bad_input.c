@@ -68,9 +68,12 @@ static void check_fault_without_motion(int which)
     }
 }
 
+/* verifies: REQ-DAT-003 */
 static void test_nan_joint_position_faults_on_that_tick_and_stops(void **state) { (void)state; check_fault_without_motion(0); }
 static void test_infinite_joint_velocity_faults_on_that_tick_and_stops(void **state) { (void)state; check_fault_without_motion(1); }
+/* verifies: REQ-DAT-003 */
 static void test_nan_in_a_skeleton_frame_faults_and_stops(void **state) { (void)state; check_fault_without_motion(2); }
+/* verifies: REQ-DAT-003 */
 static void test_a_missing_robot_stream_faults_and_stops(void **state) { (void)state; check_fault_without_motion(3); }
 
 static void test_targets_outside_the_workspace_and_bad_configs_are_refused(void **state)
@@ -117,6 +120,7 @@ static uint64_t run_hash(uint32_t sc)
     return h;
 }
 
+/* verifies: REQ-DET-001 */
 static void test_two_runs_of_every_scenario_give_bit_identical_telemetry(void **state)
 {
     (void)state;

@@ -98,6 +98,7 @@ static void test_the_speed_bound_fits_S_p_and_the_stop_radius_with_the_margin(vo
 /* k is the tightest of the per-volume bounds, each at its own separation (the closest volume at
  * d_cond, the others at d_cond plus their gap); a volume nothing moves toward, or one that is
  * not there, does not bind. */
+/* verifies: REQ-SSM-001 */
 static void test_k_is_the_tightest_bound_over_the_persons_volumes(void **state)
 {
     (void)state;
@@ -265,9 +266,11 @@ static void check_continuous(uint32_t sc, fw_real dt)
     assert_true(r.m.n_stops <= so.m.n_stops);
 }
 
+/* verifies: REQ-SSM-001 */
 static void test_s4_slows_instead_of_stopping_at_1ms(void **state) { (void)state; check_continuous(4u, FW_R(0.001)); }
 static void test_s4_slows_instead_of_stopping_at_5ms(void **state) { (void)state; check_continuous(4u, FW_R(0.005)); }
 static void test_s2_slows_instead_of_stopping_at_1ms(void **state) { (void)state; check_continuous(2u, FW_R(0.001)); }
+/* verifies: REQ-SSM-001 */
 static void test_s2_slows_instead_of_stopping_at_5ms(void **state) { (void)state; check_continuous(2u, FW_R(0.005)); }
 
 int main(void)

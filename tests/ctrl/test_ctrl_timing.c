@@ -13,6 +13,7 @@ static void move_until(loop_t *L, uint32_t ticks)
     }
 }
 
+/* verifies: REQ-OVR-001 */
 static void test_an_overrun_at_tick_k_holds_last_safe_at_k_plus_1(void **state)
 {
     (void)state;
@@ -65,6 +66,7 @@ static void test_an_overrun_at_tick_k_holds_last_safe_at_k_plus_1(void **state)
     assert_true(A.out.motion_allowed);
 }
 
+/* verifies: REQ-OVR-002 */
 static void test_two_consecutive_overruns_fault_and_release_needs_clean_ticks(void **state)
 {
     (void)state;
@@ -123,6 +125,7 @@ static void check_startup_release_dwell(fw_real dt)
     assert_int_equal(sc.t_release_ticks, (uint32_t)lround(0.05 / (double)dt));
 }
 
+/* verifies: REQ-SUP-003 */
 static void test_release_dwell_is_exact_to_the_tick_at_1ms(void **state) { (void)state; check_startup_release_dwell(FW_R(0.001)); }
 static void test_release_dwell_is_exact_to_the_tick_at_5ms(void **state) { (void)state; check_startup_release_dwell(FW_R(0.005)); }
 
@@ -161,6 +164,7 @@ static void check_stale_stream(fw_real dt)
     assert_true(age_before <= L.cfg.safety.human.lat_thr_us);
 }
 
+/* verifies: REQ-DAT-002 */
 static void test_a_stale_human_stream_faults_after_exactly_lat_thr_at_1ms(void **state) { (void)state; check_stale_stream(FW_R(0.001)); }
 static void test_a_stale_human_stream_faults_after_exactly_lat_thr_at_5ms(void **state) { (void)state; check_stale_stream(FW_R(0.005)); }
 

@@ -14,6 +14,7 @@ static void cfg_make(safety_cond_cfg_t *c, uint32_t n, fw_real v)
     c->v_rise_max = v;
 }
 
+/* verifies: REQ-DAT-001 */
 static void test_conditioned_distance_is_never_above_the_raw_distance(void **state)
 {
     (void)state;
@@ -55,6 +56,7 @@ static void test_conditioned_distance_is_never_above_the_raw_distance(void **sta
     assert_true(checked > 100000u);
 }
 
+/* verifies: REQ-DAT-001 */
 static void test_a_monotone_approach_passes_through_without_any_lag(void **state)
 {
     (void)state;
@@ -70,6 +72,7 @@ static void test_a_monotone_approach_passes_through_without_any_lag(void **state
     }
 }
 
+/* verifies: REQ-DAT-001 */
 static void test_an_upward_spike_shorter_than_the_window_is_ignored(void **state)
 {
     (void)state;

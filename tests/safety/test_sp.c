@@ -26,6 +26,7 @@ static void test_defaults_at_rest_give_v_h_t_r_below_r_stop(void **state)
     assert_close(o.r_eff, 0.25, TOL_S); /* r_stop dominates */
 }
 
+/* verifies: REQ-SP-001 */
 static void test_defaults_at_half_a_metre_per_second_worked_by_hand(void **state)
 {
     (void)state;
@@ -45,6 +46,7 @@ static void test_defaults_at_half_a_metre_per_second_worked_by_hand(void **state
     assert_close(o.r_eff, o.S_p, 0.0);
 }
 
+/* verifies: REQ-SP-001 */
 static void test_every_term_counts_worked_by_hand(void **state)
 {
     (void)state;
@@ -182,6 +184,7 @@ static void test_the_fastest_witness_sets_s_p_and_static_or_missing_witnesses_do
     assert_true(o.v_r == FW_R(0.0));
 }
 
+/* verifies: REQ-SP-003 */
 static void test_bad_input_gives_an_error_and_a_stop_everything_radius(void **state)
 {
     (void)state;

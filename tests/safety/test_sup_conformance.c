@@ -5,8 +5,8 @@
  * transition cause, fault cause, task_enabled, the ack latch and every dwell counter (the
  * model's counters saturate at their threshold, so the C counter is compared as min(c, T)).
  *
- * The model sees the distances as the four bands of DESIGN §8.8; the test computes them from
- * the concrete inputs by the DESIGN formulas (restated here, not read back from the C):
+ * The model sees the distances as the four bands of docs/DESIGN.md §8.8; the test computes them from
+ * the concrete inputs by those formulas (restated here, not read back from the C):
  *   r_stop_eff    = max(r_stop, in.r_stop_eff)
  *   r_release_eff = max(r_release, r_stop_eff + (r_release - r_stop))
  *   stop  d <= r_stop_eff    clear  d >= r_release_eff
@@ -227,7 +227,7 @@ static void test_model_and_code_agree(void **state)
             ticks++;
         }
     }
-    /* every edge of the mode graph with every cause it carries (DESIGN §8.8) was driven */
+    /* every edge of the mode graph with every cause it carries (docs/DESIGN.md §8.8) was driven */
     static const struct {
         safety_mode_t a, b;
         safety_cause_t why;

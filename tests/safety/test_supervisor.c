@@ -85,6 +85,7 @@ static void test_default_config_converts_times_to_whole_ticks(void **state)
     assert_int_equal(c.t_release_ticks, 11u);
 }
 
+/* verifies: REQ-SUP-009 */
 static void test_inconsistent_or_non_finite_config_is_refused(void **state)
 {
     (void)state;
@@ -125,6 +126,7 @@ static void test_inconsistent_or_non_finite_config_is_refused(void **state)
     assert_int_equal(f.out.mode, SAFETY_MODE_FAULT);
 }
 
+/* verifies: REQ-SUP-009 */
 static void test_corrupted_state_goes_to_fault_internal(void **state)
 {
     (void)state;
@@ -151,6 +153,7 @@ static void test_first_tick_goes_to_hold_or_to_fault(void **state)
     assert_int_equal(f.out.cause, SAFETY_CAUSE_NO_DATA);
 }
 
+/* verifies: REQ-SUP-001, REQ-SUP-002 */
 static void test_stop_is_entered_on_the_first_sample_at_the_stop_radius(void **state)
 {
     (void)state;
@@ -174,6 +177,7 @@ static void test_stop_is_entered_on_the_first_sample_at_the_stop_radius(void **s
     assert_int_equal(tick(&f, 100), SAFETY_MODE_HOLD);
 }
 
+/* verifies: REQ-SUP-003 */
 static void test_release_needs_exactly_t_release_ticks_at_or_above_r_release(void **state)
 {
     (void)state;
@@ -195,6 +199,7 @@ static void test_release_needs_exactly_t_release_ticks_at_or_above_r_release(voi
     assert_true(f.out.speed_scale == FW_R(0.0)); /* the ramp starts at 0 */
 }
 
+/* verifies: REQ-SUP-004 */
 static void test_recovery_ramp_is_a_septic_from_0_to_1_in_t_rec_ticks(void **state)
 {
     (void)state;
@@ -226,6 +231,7 @@ static void test_recovery_ramp_is_a_septic_from_0_to_1_in_t_rec_ticks(void **sta
     assert_true(f.out.speed_scale == FW_R(1.0));
 }
 
+/* verifies: REQ-SUP-004 */
 static void test_recovery_is_aborted_below_r_release_and_at_the_stop_radius(void **state)
 {
     (void)state;
@@ -243,6 +249,7 @@ static void test_recovery_is_aborted_below_r_release_and_at_the_stop_radius(void
     assert_int_equal(f.out.cause, SAFETY_CAUSE_STOP);
 }
 
+/* verifies: REQ-SUP-005 */
 static void test_caution_band_has_strict_thresholds_hysteresis_and_dwell(void **state)
 {
     (void)state;
@@ -280,6 +287,7 @@ static void test_caution_speed_falls_smoothly_from_1_to_the_minimum_at_the_stop_
     assert_close(f.out.posture_gain, (double)f.cfg.gain_caution, 1e-12);
 }
 
+/* verifies: REQ-SUP-006 */
 static void test_every_fault_condition_gives_fault_with_its_cause_on_the_same_tick(void **state)
 {
     (void)state;
@@ -322,6 +330,7 @@ static void test_every_fault_condition_gives_fault_with_its_cause_on_the_same_ti
     }
 }
 
+/* verifies: REQ-OVR-002 */
 static void test_one_overrun_flags_and_two_consecutive_overruns_fault(void **state)
 {
     (void)state;
@@ -339,6 +348,7 @@ static void test_one_overrun_flags_and_two_consecutive_overruns_fault(void **sta
     assert_int_equal(f.out.cause, SAFETY_CAUSE_OVERRUN);
 }
 
+/* verifies: REQ-SUP-006 */
 static void test_fault_has_priority_over_the_stop_band(void **state)
 {
     (void)state;
@@ -350,6 +360,7 @@ static void test_fault_has_priority_over_the_stop_band(void **state)
     assert_int_equal(f.out.cause, SAFETY_CAUSE_STALE);
 }
 
+/* verifies: REQ-SUP-007 */
 static void test_fault_clears_into_hold_after_t_fault_clear_clean_ticks(void **state)
 {
     (void)state;
@@ -371,6 +382,7 @@ static void test_fault_clears_into_hold_after_t_fault_clear_clean_ticks(void **s
     assert_int_equal(tick(&f, FAR), SAFETY_MODE_RECOVERY);
 }
 
+/* verifies: REQ-SUP-007 */
 static void test_fault_with_ack_required_needs_a_fresh_ack_on_a_clean_tick(void **state)
 {
     (void)state;
@@ -420,6 +432,7 @@ static void test_hold_policies_set_posture_gain_and_flags(void **state)
     assert_true((f.out.flags & SAFETY_FLAG_RESHAPE) == 0u);
 }
 
+/* verifies: REQ-SP-002 */
 static void test_protective_distance_raises_the_stop_and_release_radii_together(void **state)
 {
     (void)state;
@@ -442,6 +455,7 @@ static void test_protective_distance_raises_the_stop_and_release_radii_together(
     assert_int_equal(f.out.r_stop_eff_um, 250000);
 }
 
+/* verifies: REQ-SUP-010 */
 static void test_metre_to_micrometre_rounds_toward_safety_and_saturates(void **state)
 {
     (void)state;

@@ -16,7 +16,8 @@
  *     TRACK/CAUTION/RECOVERY, posture_gain >= 0 and 0 in FAULT;
  *  7. with ack required, FAULT -> HOLD only after an ack rising edge on a clean tick.
  * A failing sequence is printed (seed, configuration, the last ticks) before the test fails.
- * The supervisor is integer logic, so the float build checks the same things exactly. */
+ * The supervisor is integer logic, so the float build checks the same things exactly.
+ * verifies: REQ-SUP-001, REQ-SUP-002, REQ-SUP-003, REQ-SUP-005, REQ-SUP-006, REQ-SUP-007, REQ-SUP-008 */
 #include "test_support.h"
 
 #include "safety.h"

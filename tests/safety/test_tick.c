@@ -80,6 +80,7 @@ static void until_moving(chain_t *c)
     assert_true(c->out.sup.task_enabled);
 }
 
+/* verifies: REQ-SUP-001, REQ-SUP-002 */
 static void test_a_person_walking_up_stops_the_robot_on_the_first_sample_at_r_stop(void **state)
 {
     (void)state;
@@ -156,6 +157,7 @@ static void inject(chain_t *c, bad_t b)
     c->k++;
 }
 
+/* verifies: REQ-DAT-003, REQ-SUP-006 */
 static void test_every_bad_input_ends_in_fault_with_its_cause_and_never_in_motion(void **state)
 {
     (void)state;
@@ -211,6 +213,7 @@ static void test_every_bad_input_ends_in_fault_with_its_cause_and_never_in_motio
     }
 }
 
+/* verifies: REQ-OVR-002 */
 static void test_two_consecutive_overruns_fault_and_one_does_not(void **state)
 {
     (void)state;
@@ -227,6 +230,7 @@ static void test_two_consecutive_overruns_fault_and_one_does_not(void **state)
     assert_false(c.out.sup.task_enabled);
 }
 
+/* verifies: REQ-DAT-002 */
 static void test_a_silent_stream_faults_after_exactly_lat_thr(void **state)
 {
     (void)state;
@@ -253,6 +257,7 @@ static void test_a_silent_stream_faults_after_exactly_lat_thr(void **state)
     assert_false(c.out.sup.task_enabled);
 }
 
+/* verifies: REQ-SP-002 */
 static void test_moving_toward_the_person_raises_the_stop_radius_by_s_p(void **state)
 {
     (void)state;
@@ -296,6 +301,7 @@ static void test_without_a_person_the_robot_tracks_freely(void **state)
     assert_int_equal(c.out.data_cause, SAFETY_CAUSE_NONE);
 }
 
+/* verifies: REQ-SUP-009, REQ-DAT-003 */
 static void test_an_inconsistent_configuration_is_refused_and_never_moves(void **state)
 {
     (void)state;

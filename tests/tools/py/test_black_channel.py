@@ -59,6 +59,7 @@ BAD_FRAMES = [
 ]
 
 
+# verifies: REQ-BC-001
 def test_every_error_class_is_caught_counted_against_the_bad_frame_and_never_stops_the_cell(tmp_path, key):
     path, kb = key
     rig = Rig(tmp_path, key=path)
@@ -119,6 +120,7 @@ def test_a_source_that_restarts_its_sequence_resynchronises_after_three_frames(t
     assert c["seq_jump"] == 2 and c["accepted"] >= 1 + 300 // FRAME_TICKS + 1, c
 
 
+# verifies: REQ-BC-002
 def test_a_forged_nobody_here_stream_interleaved_with_the_genuine_one_cannot_release_a_hold(tmp_path, key):
     """The probe that released a HOLD with CRC-only protection: after every genuine frame N (the
     wrist 0.1 m from the TCP) a second sender sends N + 1 with the same source and a valid CRC
@@ -195,6 +197,7 @@ def run_fw_host(*args):
                            "--startup-timeout", "0.2", *args], cwd=ROOT, capture_output=True, text=True, timeout=30)
 
 
+# verifies: REQ-BC-003
 def test_fw_host_refuses_to_start_without_a_key_or_with_a_key_others_can_read(tmp_path):
     r = run_fw_host()
     assert r.returncode == 2 and "--key FILE is required" in r.stderr, r.stderr
@@ -213,6 +216,7 @@ def test_fw_host_refuses_to_start_without_a_key_or_with_a_key_others_can_read(tm
     assert "NOT authenticated" in r.stderr, r.stderr  # the development flag is stated
 
 
+# verifies: REQ-BC-003
 def test_a_run_without_authentication_says_so_in_the_summary_the_report_and_the_manifest(tmp_path):
     import json
     import sys

@@ -46,6 +46,7 @@ def telemetry(path):
     return [lcmt_fw_telemetry.decode(ev.data) for ev in lcm.EventLog(path, "r") if ev.channel == "FW_TELEMETRY"]
 
 
+# verifies: REQ-REC-001
 def test_five_runs_with_both_cores_busy_give_complete_records_that_replay_identically(tmp_path):
     with cpu_load():
         for i in range(5):
@@ -63,6 +64,7 @@ def test_five_runs_with_both_cores_busy_give_complete_records_that_replay_identi
             assert r.returncode == 0 and r.stdout.strip() == f"identical: {len(st)} ticks", r.stdout
 
 
+# verifies: REQ-REC-002
 def test_a_full_ring_is_a_counted_drop_recorded_in_the_record_stated_in_the_summary_and_fails_the_run(tmp_path):
     from hrc import lcmt_record_status
     env = dict(os.environ, RUN_VIZ="0", RUN_DURATION="2", FW_HOST_ARGS="--record-ring 65536 --record-stall-ms 1500",
