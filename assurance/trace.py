@@ -2,8 +2,8 @@
 """assurance/trace.py [--root DIR] [--out DIR] - requirements traced to the tests that verify them.
 
 Reads the requirement ids of docs/requirements.md (table rows "| REQ-XXX-NNN | source | statement |")
-and every "verifies: REQ-..." tag in the tests (tests/**/test_*.{c,cpp,py}) and the spin model
-(assurance/spin/*.pml). A tag names the test it stands above (the next C "static void test_...",
+and every "verifies: REQ-..." tag in the tests (tests/**/test_*.{c,cpp,py}), the spin model
+(assurance/spin/*.pml) and the EVA drivers (assurance/eva/*.c). A tag names the test it stands above (the next C "static void test_...",
 Python "def test_..." or Promela "ltl NAME"), or the whole file when no test follows it in the
 file's header comment. Writes OUT/matrix.md (requirement -> verifying tests, and the reverse) and
 ends with one line
@@ -44,13 +44,15 @@ def requirements(root):
 
 
 def test_files(root):
-    for top in ("tests", os.path.join("assurance", "spin")):
+    # tests/: the test_* files; assurance/: the spin model and the EVA drivers (their checks run
+    # in make verify)
+    for top in ("tests", os.path.join("assurance", "spin"), os.path.join("assurance", "eva")):
         for d, _, names in os.walk(os.path.join(root, top)):
             for name in sorted(names):
                 ext = os.path.splitext(name)[1]
                 if ext not in TEST_DEF:
                     continue
-                if ext != ".pml" and not name.startswith("test_"):
+                if top == "tests" and not name.startswith("test_"):
                     continue
                 yield os.path.relpath(os.path.join(d, name), root), ext
 
