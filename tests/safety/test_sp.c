@@ -219,6 +219,56 @@ static void test_bad_input_gives_an_error_and_a_stop_everything_radius(void **st
     assert_true(o.r_eff == SAFETY_D_FAR);
 }
 
+/* verifies: REQ-SP-003 */
+static void test_an_overflowing_speed_or_an_unusable_witness_gives_an_error_and_no_speed(void **state)
+{
+    (void)state;
+    safety_sp_cfg_t c;
+    safety_sp_cfg_default(&c);
+    safety_sp_out_t o;
+    /* finite but so large that v_r^2 overflows: S_p is not finite, the radius is "stop now" */
+    assert_int_equal(safety_sp_eval(&c, FW_REAL_MAX, &o), FW_ERR_NANINF);
+    assert_true(o.r_eff == SAFETY_D_FAR);
+    const fw_real q[PANDA_NUM_JOINTS] = {FW_R(0.0), FW_R(-0.3), FW_R(0.0), FW_R(-2.2),
+                                         FW_R(0.0), FW_R(2.0), FW_R(0.785)};
+    fw_real dq[PANDA_NUM_JOINTS] = {FW_R(0.0)};
+    dq[0] = FW_R(0.5);
+    const kin_cfg_t kc = kin_cfg_default();
+    kin_frames_t f;
+    assert_int_equal(kin_fk(&kc, q, &f), FW_OK);
+    const fw_tf_t T = fw_tf_identity();
+    safety_pair_t pair;
+    memset(&pair, 0, sizeof pair);
+    pair.valid = true;
+    pair.link = 4u;
+    pair.w_rob_W = fw_v3(FW_R(0.4), FW_R(0.1), FW_R(0.5));
+    pair.n_W = fw_v3(FW_R(0.0), FW_R(-1.0), FW_R(0.0));
+    fw_real v_r = FW_R(-1.0);
+    assert_int_equal(safety_sp_pair_speed(&f, &T, dq, &pair, &v_r), FW_OK); /* the valid pair */
+    assert_true(v_r > FW_R(0.0)); /* joint 1 turning moves the witness toward -n */
+    safety_pair_t bad = pair;
+    bad.link = PANDA_NUM_JOINTS + 1u; /* no such link */
+    v_r = FW_R(-1.0);
+    assert_int_equal(safety_sp_pair_speed(&f, &T, dq, &bad, &v_r), FW_ERR_ARG);
+    assert_true(v_r == FW_R(0.0));
+    bad = pair;
+    bad.w_rob_W.v[1] = (fw_real)INFINITY; /* a witness the Jacobian cannot use */
+    v_r = FW_R(-1.0);
+    assert_int_equal(safety_sp_pair_speed(&f, &T, dq, &bad, &v_r), FW_ERR_NANINF);
+    assert_true(v_r == FW_R(0.0));
+    bad = pair;
+    bad.n_W = fw_v3(FW_R(0.0), (fw_real)INFINITY, FW_R(0.0)); /* a direction that is not one */
+    v_r = FW_R(-1.0);
+    assert_int_equal(safety_sp_pair_speed(&f, &T, dq, &bad, &v_r), FW_ERR_NANINF);
+    assert_true(v_r == FW_R(0.0));
+    /* through safety_sp_compute: the error reaches S_p, which then says "stop now" */
+    safety_dist_out_t d;
+    memset(&d, 0, sizeof d);
+    d.min = bad;
+    assert_int_equal(safety_sp_compute(&c, &f, &T, dq, &d, &o), FW_ERR_NANINF);
+    assert_true(o.r_eff == SAFETY_D_FAR);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -229,6 +279,7 @@ int main(void)
         cmocka_unit_test(test_robot_speed_toward_the_person_matches_finite_differences),
         cmocka_unit_test(test_the_fastest_witness_sets_s_p_and_static_or_missing_witnesses_do_not_move),
         cmocka_unit_test(test_bad_input_gives_an_error_and_a_stop_everything_radius),
+        cmocka_unit_test(test_an_overflowing_speed_or_an_unusable_witness_gives_an_error_and_no_speed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
