@@ -223,6 +223,38 @@ static void test_bad_geometry_or_config_gives_contact_and_an_error(void **state)
     assert_true(o.min.d == FW_R(0.0));
 }
 
+/* Huge but finite coordinates overflow inside the distance formulas: the query must notice the
+ * non-finite result and report contact (every distance 0) with an error, never a far distance. */
+static void test_overflowing_coordinates_give_contact_and_an_error(void **state)
+{
+    (void)state;
+    test_rng_t rng;
+    test_rng_seed(&rng, 7u);
+    safety_robot_caps_t rob;
+    safety_capsule_t hum[SAFETY_NUM_HUMAN_CAPSULES];
+    random_scene(&rng, &rob, hum);
+    const fw_real huge = FW_REAL_MAX / FW_R(4.0);
+    for (uint32_t c = 0; c < SAFETY_NUM_HUMAN_CAPSULES; c++) {
+        hum[c].active = true;
+        hum[c].a = fw_v3(huge, -huge, huge);
+        hum[c].b = fw_v3(-huge, huge, -huge);
+    }
+    safety_dist_cfg_t cfg;
+    safety_dist_cfg_default(&cfg);
+    safety_dist_out_t o;
+    assert_int_equal(safety_dist_query(&cfg, &rob, hum, &o), FW_ERR_NANINF);
+    assert_true(o.min.d == FW_R(0.0) && !o.min.valid);
+    assert_true(o.d_smooth == FW_R(0.0));
+    for (uint32_t g = 0; g < SAFETY_NUM_GROUPS; g++) {
+        assert_true(o.group[g].d == FW_R(0.0));
+    }
+    fw_real d[SAFETY_NUM_HUMAN_CAPSULES];
+    assert_int_equal(safety_dist_capsule_lanes(&rob.cap[0], FW_R(0.0), hum, d), FW_ERR_NANINF);
+    for (uint32_t c = 0; c < SAFETY_NUM_HUMAN_CAPSULES; c++) {
+        assert_true(d[c] == FW_R(0.0));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -230,6 +262,7 @@ int main(void)
         cmocka_unit_test(test_proxy_distance_is_never_above_the_true_envelope_distance),
         cmocka_unit_test(test_no_person_means_no_pair_and_the_far_distance),
         cmocka_unit_test(test_bad_geometry_or_config_gives_contact_and_an_error),
+        cmocka_unit_test(test_overflowing_coordinates_give_contact_and_an_error),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

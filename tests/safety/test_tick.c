@@ -320,6 +320,21 @@ static void test_an_inconsistent_configuration_is_refused_and_never_moves(void *
     chain_init(&c);
     c.cfg.sup.r_release = FW_R(0.2); /* release inside the stop band */
     assert_int_equal(safety_init(&c.s, &c.cfg), FW_ERR_ARG);
+    /* each field of the chain's own checks, one at a time */
+    for (int k = 0; k < 6; k++) {
+        chain_init(&c);
+        switch (k) {
+        case 0: c.cfg.T_W_B.p.v[2] = (fw_real)NAN; break;   /* base pose not finite */
+        case 1: c.cfg.dq_abs_max_scale = FW_R(0.0); break;  /* no plausible joint speed */
+        case 2: c.cfg.q_tol = FW_R(-0.01); break;           /* negative joint-limit tolerance */
+        case 3: c.cfg.dist.rho_r = FW_R(-0.01); break;      /* negative robot padding */
+        case 4: c.cfg.dist.tau = FW_R(0.0); break;          /* smooth minimum without a scale */
+        default: c.cfg.dist.tau = (fw_real)INFINITY; break;
+        }
+        if (safety_init(&c.s, &c.cfg) != FW_ERR_ARG) {
+            fail_msg("case %d: safety_init accepted a broken configuration", k);
+        }
+    }
     for (int i = 0; i < 100; i++) {
         c.in.now_us = i * DT_US;
         assert_int_equal(safety_step(&c.s, &c.cfg, &c.in, &c.out), FW_ERR_ARG);
