@@ -95,6 +95,18 @@ class Bench:
                 self.tests[mod].append(obj)
         self.base_time = {}
 
+    @staticmethod
+    def ordered(src, tests):
+        """The suites named after the file first (safety_sp.c: test_sp; safety_supervisor.c:
+        test_supervisor*, test_sup_conformance), so that a mutant usually dies in seconds."""
+        stem = os.path.basename(src)[:-2].split("_", 1)[-1]
+        words = {stem, stem[:3]}
+
+        def near(t):
+            name = os.path.basename(t)[:-2].split("_test_", 1)[-1]
+            return 0 if any(name.startswith(w) or ("_" + w) in name for w in words) else 1
+        return sorted(tests, key=near)
+
     def suites_for(self, src):
         return (["safety", "ctrl"] if "/safety/" in src else ["ctrl"])
 
@@ -102,7 +114,7 @@ class Bench:
         """(verdict, detail, seconds per test binary). verdict: pass | fail."""
         times = {}
         for mod in self.suites_for(src):
-            for tobj in self.tests[mod]:
+            for tobj in self.ordered(src, self.tests[mod]):
                 exe = os.path.join(self.work, "bin_" + tag + "_" + os.path.basename(tobj)[:-2])
                 cmd = [CC, tobj] + self.support + ([mutant_obj] if mutant_obj else []) + [self.lib] + TEST_LIBS + ["-o", exe]
                 r = sh(cmd)

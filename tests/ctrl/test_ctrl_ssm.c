@@ -93,6 +93,12 @@ static void test_the_speed_bound_fits_S_p_and_the_stop_radius_with_the_margin(vo
     assert_true(ctrl_ssm_speed_bound(&cfg, (fw_real)NAN, &bind) == FW_R(0.0)); /* unknown: no motion */
     assert_int_equal(bind, FW_CTRL_SSM_BIND_NO_MOTION);
     assert_true(ctrl_ssm_caution_radius(&cfg, FW_R(0.0)) == FW_R(0.0));
+    /* the limit itself: an unknown separation allows no motion, no S_p allows any speed */
+    const fw_real m = cfg.safety.sup.r_release - cfg.safety.sup.r_stop;
+    assert_true(ctrl_ssm_speed_limit(&cfg, (fw_real)NAN, m) == FW_R(0.0));
+    assert_true(ctrl_ssm_speed_limit(&cfg, SAFETY_D_FAR, m) == FW_REAL_MAX);
+    cfg.safety.sp_enabled = false;
+    assert_true(ctrl_ssm_speed_limit(&cfg, FW_R(0.5), m) == FW_REAL_MAX);
 }
 
 /* k is the tightest of the per-volume bounds, each at its own separation (the closest volume at

@@ -154,6 +154,29 @@ static void test_invalid_or_non_finite_input_restarts_the_filter_with_zero_out(v
     assert_int_equal(safety_cond_init(&c, &bad), FW_ERR_ARG);
 }
 
+/* A window shortened at run time (or a corrupted ring index) restarts the filter: the next
+ * output is the raw sample itself, never a value read outside the new window. */
+static void test_a_window_changed_at_run_time_restarts_the_filter(void **state)
+{
+    (void)state;
+    safety_cond_cfg_t c3, c2;
+    cfg_make(&c3, 3u, FW_R(1.0));
+    cfg_make(&c2, 2u, FW_R(1.0));
+    safety_cond_t f;
+    assert_int_equal(safety_cond_init(&f, &c3), FW_OK);
+    fw_real d = FW_R(-1.0);
+    assert_int_equal(safety_cond_step(&f, &c3, FW_R(0.10), true, &d), FW_OK);
+    assert_int_equal(safety_cond_step(&f, &c3, FW_R(0.10), true, &d), FW_OK);
+    assert_true(f.head == 2u); /* the next write would be index 2: outside a window of 2 */
+    assert_int_equal(safety_cond_step(&f, &c2, FW_R(0.50), true, &d), FW_OK);
+    assert_true(d == FW_R(0.50)); /* restarted: no debounce history, no rise limit yet */
+    assert_true(f.count == 1u && f.head == 1u);
+    assert_int_equal(safety_cond_step(&f, &c2, FW_R(0.60), true, &d), FW_OK);
+    assert_true(d == FW_R(0.50)); /* the window of 2 holds 0.50 */
+    assert_int_equal(safety_cond_step(&f, &c2, FW_R(0.60), true, &d), FW_OK);
+    assert_close(d, 0.50 + 1.0 * 0.001, TOL(1e-15, 1e-6)); /* 0.50 left the window: rise limit */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -161,6 +184,7 @@ int main(void)
         cmocka_unit_test(test_a_monotone_approach_passes_through_without_any_lag),
         cmocka_unit_test(test_an_upward_spike_shorter_than_the_window_is_ignored),
         cmocka_unit_test(test_the_rise_is_limited_to_v_rise_max_dt_per_tick),
+        cmocka_unit_test(test_a_window_changed_at_run_time_restarts_the_filter),
         cmocka_unit_test(test_invalid_or_non_finite_input_restarts_the_filter_with_zero_out),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

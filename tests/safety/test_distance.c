@@ -405,6 +405,33 @@ static void test_smooth_minimum_is_within_tau_log_n_below_the_minimum(void **sta
     assert_int_equal(safety_smooth_min(eq, 4u, FW_R(0.0), &s), FW_ERR_ARG);
 }
 
+/* Cores that touch have no separation direction: the normal is still a unit vector (+z for two
+ * coincident points, perpendicular to the segment when one body is a segment), the depth is
+ * r1 + r2; and a radius so large that a witness point overflows gives an error and contact. */
+static void test_touching_cores_get_a_deterministic_unit_normal_and_overflow_is_refused(void **state)
+{
+    (void)state;
+    safety_dist_t o;
+    const fw_vec3_t p = fw_v3(FW_R(0.3), FW_R(-0.2), FW_R(1.1));
+    assert_int_equal(safety_dist_capsule_capsule(p, p, FW_R(0.1), p, p, FW_R(0.05), &o), FW_OK);
+    assert_close(o.d, -0.15, TOL(1e-15, 1e-7));
+    assert_true(o.n.v[0] == FW_R(0.0) && o.n.v[1] == FW_R(0.0) && o.n.v[2] == FW_R(1.0));
+    /* a point on a segment: the normal is a unit vector perpendicular to the segment */
+    const fw_vec3_t a = fw_v3(FW_R(0.0), FW_R(0.0), FW_R(0.0));
+    const fw_vec3_t b = fw_v3(FW_R(0.4), FW_R(0.2), FW_R(0.0));
+    const fw_vec3_t mid = fw_v3(FW_R(0.2), FW_R(0.1), FW_R(0.0));
+    assert_int_equal(safety_dist_capsule_capsule(mid, mid, FW_R(0.02), a, b, FW_R(0.03), &o), FW_OK);
+    assert_close(o.d, -0.05, TOL(1e-15, 1e-7));
+    assert_close(fw_v3_norm(o.n), 1.0, TOL(1e-15, 1e-6));
+    assert_close(fw_v3_dot(o.n, fw_v3_sub(b, a)), 0.0, TOL(1e-15, 1e-6));
+    /* c1 at MAX/2, c2 at MAX along x: w1 = c1 + r1 n overflows for r1 = MAX */
+    const fw_real big = FW_REAL_MAX;
+    const fw_vec3_t c1 = fw_v3(big / FW_R(2.0), FW_R(0.0), FW_R(0.0));
+    const fw_vec3_t c2 = fw_v3(big, FW_R(0.0), FW_R(0.0));
+    assert_int_equal(safety_dist_capsule_capsule(c1, c1, big, c2, c2, FW_R(0.0), &o), FW_ERR_NANINF);
+    assert_true(o.d == FW_R(0.0)); /* contact */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -413,6 +440,7 @@ int main(void)
         cmocka_unit_test(test_known_configurations_give_the_hand_computed_distance),
         cmocka_unit_test(test_non_finite_or_negative_input_is_refused_with_contact_as_output),
         cmocka_unit_test(test_smooth_minimum_is_within_tau_log_n_below_the_minimum),
+        cmocka_unit_test(test_touching_cores_get_a_deterministic_unit_normal_and_overflow_is_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
