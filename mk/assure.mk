@@ -12,7 +12,7 @@
 #   make mutate   universalmutator over firmware/safety and firmware/ctrl (assurance/mutate.py):
 #                 MUTATE_SAMPLE=N mutants per file drawn with MUTATE_SEED (default 20 and 17; 0:
 #                 all), each built and run against the safety and ctrl suites only, at nice 19;
-#                 report in $(BUILD)/mutate
+#                 MUTATE_FILES="a.c b.c" narrows the files; report in $(BUILD)/mutate
 .PHONY: trace verify verify-spin verify-eva mutate
 
 trace:
@@ -37,6 +37,7 @@ verify: check-deps
 
 MUTATE_SAMPLE ?= 20
 MUTATE_SEED   ?= 17
+MUTATE_FILES  ?=
 mutate: check-deps $(VENV_STAMP)
 	@nice -n 19 $(VENV_PY) assurance/mutate.py --sample $(MUTATE_SAMPLE) --seed $(MUTATE_SEED) \
-	  --out $(BUILD)/mutate --venv $(VENV_DIR)
+	  --out $(BUILD)/mutate --venv $(VENV_DIR) $(if $(MUTATE_FILES),--files $(MUTATE_FILES))

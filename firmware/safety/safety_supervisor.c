@@ -193,11 +193,13 @@ static safety_mode_t transition(const safety_sup_cfg_t *cfg, const safety_sup_st
             *why = SAFETY_CAUSE_FAULT_CLEARED;
         }
         break;
+    /* GCOVR_EXCL_START: unreachable: safety_sup_step range-checks the mode before transition() */
     case SAFETY_MODE_COUNT:
     default:
         to = SAFETY_MODE_FAULT; /* unreachable: the mode was range-checked */
         *why = SAFETY_CAUSE_INTERNAL;
         break;
+        /* GCOVR_EXCL_STOP */
     }
     return to;
 }

@@ -88,12 +88,53 @@ static void test_an_ack_clears_a_broken_invariant_and_fault_then_clears(void **s
     assert_true(held);
 }
 
+/* The configuration is passed on every tick: one whose task was corrupted after init (a task
+ * value outside the enum) asks for no motion: from the first tick (an error status) and from the
+ * middle of a run (MON_TASK_ERR on every tick, the commanded task twist brought to zero). */
+static void test_a_task_corrupted_after_init_asks_for_no_motion(void **state)
+{
+    (void)state;
+    static loop_t L;
+    loop_setup(&L, 3u, FW_R(0.001));
+    loop_init(&L);
+    L.cfg.task = (fw_ctrl_task_t)99; /* before the first tick: the start of the task fails */
+    for (int k = 0; k < 3; k++) {
+        (void)loop_tick(&L);
+        assert_true(L.last_status != FW_OK);
+        for (uint32_t i = 0u; i < FW_CTRL_NJ; i++) {
+            assert_true(L.out.dq_cmd[i] == FW_R(0.0));
+        }
+    }
+    loop_setup(&L, 1u, FW_R(0.001));
+    loop_init(&L);
+    for (int k = 0; k < 200; k++) {
+        (void)loop_tick(&L);
+    }
+    L.cfg.task = (fw_ctrl_task_t)99; /* in the middle of a vector-field run: the twist fails */
+    const fw_ctrl_telemetry_t *t = NULL;
+    fw_real x0 = FW_R(0.0);
+    for (int k = 0; k < 400; k++) {
+        t = loop_tick(&L);
+        assert_true((t->monitors & FW_CTRL_MON_TASK_ERR) != 0u); /* the failed time law, flagged */
+        if (k == 0) {
+            x0 = fw_fabs(t->xdot[0]) + fw_fabs(t->xdot[1]) + fw_fabs(t->xdot[2]);
+        }
+    }
+    fw_real x = FW_R(0.0);
+    for (uint32_t i = 0u; i < 6u; i++) {
+        x = fw_max(x, fw_fabs(t->xdot[i]));
+    }
+    print_message("task twist at the failure %.3g m/s, 0.4 s later %.3g\n", (double)x0, (double)x);
+    assert_true(x == FW_R(0.0)); /* the commanded task twist has come down to zero and stays */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_no_command_before_the_first_robot_state),
         cmocka_unit_test(test_a_goal_that_is_not_finite_is_refused_and_the_old_goal_kept),
         cmocka_unit_test(test_an_ack_clears_a_broken_invariant_and_fault_then_clears),
+        cmocka_unit_test(test_a_task_corrupted_after_init_asks_for_no_motion),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
