@@ -102,10 +102,37 @@ static void test_every_broken_field_is_refused_with_its_reason_and_init_never_st
     }
 }
 
+/* A module whose own check refuses (the vector field, the safety chain) after the controller's
+ * check passed: init fails with a reason naming the modules, and the controller never starts. */
+static void test_a_module_that_refuses_its_configuration_stops_init_with_a_reason(void **state)
+{
+    (void)state;
+    static fw_ctrl_cfg_t cfg;
+    static fw_ctrl_t c;
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(fw_ctrl_cfg_default(&cfg, 1u, FW_R(0.001)), FW_OK);
+        if (k == 0) {
+            cfg.vfield.v_max = FW_R(-1.0);
+        } else {
+            cfg.safety.sup.r_release = cfg.safety.sup.r_stop; /* release not above the stop radius */
+        }
+        const char *why = NULL;
+        assert_int_equal(fw_ctrl_cfg_check(&cfg, &why), FW_OK); /* not the controller's own field */
+        why = NULL;
+        assert_true(fw_ctrl_init(&c, &cfg, &why) != FW_OK);
+        if (why == NULL || strstr(why, "module configuration refused") == NULL) {
+            fail_msg("case %d: reason \"%s\"", k, why ? why : "(none)");
+        }
+        assert_false(c.ready);
+        fw_fault_clear();
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_broken_field_is_refused_with_its_reason_and_init_never_starts),
+        cmocka_unit_test(test_a_module_that_refuses_its_configuration_stops_init_with_a_reason),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -424,12 +424,17 @@ static void test_touching_cores_get_a_deterministic_unit_normal_and_overflow_is_
     assert_close(o.d, -0.05, TOL(1e-15, 1e-7));
     assert_close(fw_v3_norm(o.n), 1.0, TOL(1e-15, 1e-6));
     assert_close(fw_v3_dot(o.n, fw_v3_sub(b, a)), 0.0, TOL(1e-15, 1e-6));
-    /* c1 at MAX/2, c2 at MAX along x: w1 = c1 + r1 n overflows for r1 = MAX */
+    /* two points 1 m apart with radii so large that d = 1 - r1 - r2 overflows to -inf */
     const fw_real big = FW_REAL_MAX;
-    const fw_vec3_t c1 = fw_v3(big / FW_R(2.0), FW_R(0.0), FW_R(0.0));
-    const fw_vec3_t c2 = fw_v3(big, FW_R(0.0), FW_R(0.0));
-    assert_int_equal(safety_dist_capsule_capsule(c1, c1, big, c2, c2, FW_R(0.0), &o), FW_ERR_NANINF);
+    const fw_vec3_t c1 = fw_v3(FW_R(1.0), FW_R(0.0), FW_R(0.0));
+    const fw_vec3_t c2 = fw_v3(FW_R(2.0), FW_R(0.0), FW_R(0.0));
+    assert_int_equal(safety_dist_capsule_capsule(c1, c1, big, c2, c2, big, &o), FW_ERR_NANINF);
     assert_true(o.d == FW_R(0.0)); /* contact */
+    /* and huge coordinates whose squared difference overflows: refused too */
+    const fw_vec3_t h1 = fw_v3(big / FW_R(2.0), FW_R(0.0), FW_R(0.0));
+    const fw_vec3_t h2 = fw_v3(-big / FW_R(2.0), FW_R(0.0), FW_R(0.0));
+    assert_int_equal(safety_dist_capsule_capsule(h1, h1, FW_R(0.1), h2, h2, FW_R(0.1), &o), FW_ERR_NANINF);
+    assert_true(o.d == FW_R(0.0));
 }
 
 int main(void)

@@ -325,6 +325,24 @@ static void test_bad_human_config_is_refused(void **state)
     assert_int_equal(h.cause, SAFETY_CAUSE_CONFIG);
 }
 
+/* Tracking switched on at run time (after running without a person) with no frame yet is
+ * NO_DATA, a fault cause, not "nobody there": the supervisor must not treat it as clean. */
+static void test_tracking_switched_on_without_a_frame_is_no_data(void **state)
+{
+    (void)state;
+    safety_human_cfg_t cfg;
+    safety_human_cfg_default(&cfg);
+    static safety_human_t h;
+    cfg.tracking_enabled = false;
+    assert_int_equal(safety_human_init(&h, &cfg), FW_OK);
+    assert_int_equal(safety_human_update(&h, &cfg, NULL, 1000), FW_OK);
+    assert_int_equal(h.cause, SAFETY_CAUSE_NONE); /* nobody in the cell */
+    cfg.tracking_enabled = true;
+    assert_int_equal(safety_human_update(&h, &cfg, NULL, 2000), FW_ERR_STATE);
+    assert_int_equal(h.cause, SAFETY_CAUSE_NO_DATA);
+    assert_true(h.age_us == 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -338,6 +356,7 @@ int main(void)
         cmocka_unit_test(test_tracking_disabled_gives_no_capsules_and_no_fault),
         cmocka_unit_test(test_a_clock_running_backwards_or_negative_is_a_time_fault),
         cmocka_unit_test(test_bad_human_config_is_refused),
+        cmocka_unit_test(test_tracking_switched_on_without_a_frame_is_no_data),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
