@@ -24,6 +24,8 @@ PACKAGES=(
   qemu-system-arm                       # golden vectors on an emulated Cortex-M7 (MPS2-AN500)
   valgrind                              # make bench: instruction counts per tick (callgrind)
   chromium                              # headless browser: tools/viz screenshots, the scene.html test
+  spin                                  # make verify: model checking of the supervisor (assurance/spin)
+  frama-c-base                          # make verify: EVA runtime-error analysis (assurance/eva)
 )
 
 missing=()
