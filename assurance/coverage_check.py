@@ -113,7 +113,8 @@ def main():
         fh.write("# Lines excluded from coverage (GCOVR_EXCL markers in firmware/)\n\n")
         fh.write(f"{len(found)} markers, {n_excl} excluded lines.\n\n| file:line | marker | reason |\n|---|---|---|\n")
         for rel, no, kind, reason in found:
-            fh.write(f"| {rel}:{no} | GCOVR_EXCL_{kind} | {reason or '(none)'} |\n")
+            shown = "(end of the region above)" if kind == "STOP" else (reason or "(none)")
+            fh.write(f"| {rel}:{no} | GCOVR_EXCL_{kind} | {shown} |\n")
     print("\n".join(r for r in rows if not r.startswith("firmware/") or "threshold" in r or ": " in r))
     print(f"exclusions ({len(found)} markers, {n_excl} lines): {os.path.join(args.out, 'exclusions.md')}")
     for f in failures:
