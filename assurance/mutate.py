@@ -4,7 +4,8 @@
     mutate.py --out DIR [--sample N] [--seed S] [--files F...] [--venv DIR] [--jobs J]
 
 For each source file, universalmutator (pinned in tools/requirements.txt) writes every mutant it
-knows for C; a seeded sample of N of them per file (N = 0: all) is then judged one by one:
+knows for C; they are drawn in a seeded order until N per file (N = 0: all) have been run
+against the tests, each judged:
   stillborn   the mutant does not compile with the firmware's strict warning set (not counted)
   equivalent  its object code (-g0) is byte-identical to the original's: trivially equivalent
               (compiler equivalence), not counted
@@ -18,7 +19,7 @@ ctrl mutant only ctrl's), stopping at the first failing suite.
 Writes DIR/mutants.md (per file: killed / survived / equivalent / stillborn, the score
 killed / (killed + survived), and every survivor with its diff) and DIR/results.json; prints one
 line per file and ends with
-    mutate: N mutants judged in F files: K killed, S survived (score P %), E equivalent, B stillborn
+    mutate: N mutants run in F files: K killed, S survived (score P %); E equivalent, B stillborn
 Exit 0 (survivors are reported, not failed: they need a test or a reason, docs/mutation.md).
 """
 import argparse
@@ -166,7 +167,7 @@ def digest(path):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", required=True)
-    ap.add_argument("--sample", type=int, default=20, help="mutants per file (0: all)")
+    ap.add_argument("--sample", type=int, default=20, help="mutants run per file (0: all)")
     ap.add_argument("--seed", type=int, default=17)
     ap.add_argument("--files", nargs="*", default=None, help="sources (default: firmware/safety, firmware/ctrl)")
     ap.add_argument("--venv", default=os.path.join(ROOT, "build", "venv"))
@@ -187,15 +188,16 @@ def main():
         base_times.update(times)
     print("mutate: the unmutated suites pass (%.0f s for safety + ctrl)" % sum(base_times.values()), flush=True)
     results = {}
-    rng = random.Random(a.seed)
     for src in files:
         rel = os.path.relpath(src, ROOT)
         mdir = os.path.join(out, "mutants", os.path.basename(src)[:-2])
         if os.path.isdir(mdir):
             shutil.rmtree(mdir)
         allm = mutants_of(src, mdir, a.venv)
-        pick = allm if a.sample == 0 or a.sample >= len(allm) else sorted(
-            rng.sample(allm, a.sample), key=lambda p: int(p.rsplit(".", 2)[-2]))
+        # a seeded order over every mutant; drawn until `sample` of them have been run against
+        # the tests (stillborn and equivalent ones do not count toward it)
+        order = list(allm)
+        random.Random("%d:%s" % (a.seed, rel)).shuffle(order)  # per file: the same whatever else runs
         with open(src, encoding="utf-8") as fh:
             orig_lines = fh.read().splitlines()
         # original and mutants are compiled from one path (the object records the file name)
@@ -205,9 +207,12 @@ def main():
         ref = os.path.join(bench.work, "ref.o")
         compile_obj(cur, ref, ["-g0"])
         ref_digest = digest(ref)
-        r = {"generated": len(allm), "judged": len(pick), "killed": 0, "survived": 0, "equivalent": 0,
+        r = {"generated": len(allm), "drawn": 0, "judged": 0, "killed": 0, "survived": 0, "equivalent": 0,
              "stillborn": 0, "survivors": [], "killed_by": {}}
-        for m in pick:
+        for m in order:
+            if a.sample and r["killed"] + r["survived"] >= a.sample:
+                break
+            r["drawn"] += 1
             mobj = os.path.join(bench.work, "mut.o")
             shutil.copyfile(m, cur)
             ok, _ = compile_obj(cur, mobj, ["-g0"])
@@ -229,17 +234,18 @@ def main():
                 no, was, now = diff_line(orig_lines, m)
                 r["survivors"].append({"mutant": os.path.basename(m), "line": no, "was": was, "now": now})
         n = r["killed"] + r["survived"]
+        r["judged"] = n
         r["score"] = 100.0 * r["killed"] / n if n else None
         results[rel] = r
-        print("mutate: %-38s %4d generated, %3d judged: %3d killed, %3d survived, %3d equivalent, %3d stillborn%s"
-              % (rel, r["generated"], r["judged"], r["killed"], r["survived"], r["equivalent"], r["stillborn"],
+        print("mutate: %-38s %4d generated, %3d drawn: %3d killed, %3d survived, %3d equivalent, %3d stillborn%s"
+              % (rel, r["generated"], r["drawn"], r["killed"], r["survived"], r["equivalent"], r["stillborn"],
                  ("  score %.1f %%" % r["score"]) if n else ""), flush=True)
         write_report(out, results, a, time.monotonic() - t_start)
-    tot = {k: sum(v[k] for v in results.values()) for k in ("judged", "killed", "survived", "equivalent", "stillborn")}
+    tot = {k: sum(v[k] for v in results.values()) for k in ("drawn", "judged", "killed", "survived", "equivalent", "stillborn")}
     n = tot["killed"] + tot["survived"]
     write_report(out, results, a, time.monotonic() - t_start)
-    print("mutate: %d mutants judged in %d files: %d killed, %d survived (score %s), %d equivalent, %d stillborn "
-          "(sample %s, seed %d, %.0f s; report %s)" %
+    print("mutate: %d mutants run in %d files: %d killed, %d survived (score %s); %d equivalent, %d stillborn "
+          "(sample %s per file, seed %d, %.0f s; report %s)" %
           (tot["judged"], len(results), tot["killed"], tot["survived"],
            ("%.1f %%" % (100.0 * tot["killed"] / n)) if n else "n/a", tot["equivalent"], tot["stillborn"],
            a.sample or "all", a.seed, time.monotonic() - t_start, os.path.join(out, "mutants.md")))
@@ -252,11 +258,11 @@ def write_report(out, results, a, secs):
     with open(os.path.join(out, "mutants.md"), "w", encoding="utf-8") as fh:
         fh.write("# Mutation testing (generated by assurance/mutate.py)\n\n")
         fh.write("sample %s mutants per file, seed %d, %.0f s\n\n" % (a.sample or "all", a.seed, secs))
-        fh.write("| file | generated | judged | killed | survived | equivalent | stillborn | score |\n")
+        fh.write("| file | generated | drawn | killed | survived | equivalent | stillborn | score |\n")
         fh.write("|---|---|---|---|---|---|---|---|\n")
         for rel, r in results.items():
             fh.write("| %s | %d | %d | %d | %d | %d | %d | %s |\n" % (
-                rel, r["generated"], r["judged"], r["killed"], r["survived"], r["equivalent"], r["stillborn"],
+                rel, r["generated"], r["drawn"], r["killed"], r["survived"], r["equivalent"], r["stillborn"],
                 ("%.1f %%" % r["score"]) if r["score"] is not None else "-"))
         fh.write("\n## Survivors\n\n")
         for rel, r in results.items():

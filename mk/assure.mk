@@ -10,8 +10,9 @@
 #                 (assurance/eva/run_eva.sh, alarms justified in docs/eva.md); report in
 #                 $(BUILD)/verify
 #   make mutate   universalmutator over firmware/safety and firmware/ctrl (assurance/mutate.py):
-#                 MUTATE_SAMPLE=N mutants per file drawn with MUTATE_SEED (default 20 and 17; 0:
-#                 all), each built and run against the safety and ctrl suites only, at nice 19;
+#                 MUTATE_SAMPLE=N mutants run per file, drawn in the order MUTATE_SEED gives (default 20 and 17; 0:
+#                 all; stillborn and equivalent ones are not counted), each built and run against the
+#                 safety and ctrl suites only, at nice 19;
 #                 MUTATE_FILES="a.c b.c" narrows the files; report in $(BUILD)/mutate
 .PHONY: trace verify verify-spin verify-eva mutate
 
