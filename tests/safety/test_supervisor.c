@@ -424,6 +424,13 @@ static void test_hold_policies_set_posture_gain_and_flags(void **state)
     assert_close(f.out.posture_gain, (double)f.cfg.gain_hold, 1e-12);
     assert_true((f.out.flags & SAFETY_FLAG_RESHAPE) != 0u);
     assert_true((f.out.flags & SAFETY_FLAG_FREEZE) == 0u);
+    /* RESHAPE is HOLD's alone: a FAULT under the RESHAPE policy freezes (the data cannot be
+     * trusted; the mutant "RESHAPE whenever the policy says so" survived without this) */
+    f.in.data_cause = SAFETY_CAUSE_STALE;
+    assert_int_equal(tick(&f, 500000), SAFETY_MODE_FAULT);
+    assert_true((f.out.flags & SAFETY_FLAG_FREEZE) != 0u);
+    assert_true((f.out.flags & SAFETY_FLAG_RESHAPE) == 0u);
+    assert_true(f.out.posture_gain == FW_R(0.0));
     fx_init(&f, SAFETY_HOLD_FREEZE, false);
     to_track(&f);
     assert_int_equal(tick(&f, 200000), SAFETY_MODE_HOLD);
