@@ -25,6 +25,8 @@ PACKAGES=(
   valgrind                              # make bench: instruction counts per tick (callgrind)
   chromium                              # headless browser: tools/viz screenshots, the scene.html test
   clang libclang-rt-14-dev              # make fuzz / make test: libFuzzer harnesses (-fsanitize=fuzzer)
+  spin                                  # make verify: model checking of the supervisor (assurance/spin)
+  frama-c-base                          # make verify: EVA runtime-error analysis (assurance/eva)
 )
 
 missing=()

@@ -93,11 +93,18 @@ static void test_the_speed_bound_fits_S_p_and_the_stop_radius_with_the_margin(vo
     assert_true(ctrl_ssm_speed_bound(&cfg, (fw_real)NAN, &bind) == FW_R(0.0)); /* unknown: no motion */
     assert_int_equal(bind, FW_CTRL_SSM_BIND_NO_MOTION);
     assert_true(ctrl_ssm_caution_radius(&cfg, FW_R(0.0)) == FW_R(0.0));
+    /* the limit itself: an unknown separation allows no motion, no S_p allows any speed */
+    const fw_real m = cfg.safety.sup.r_release - cfg.safety.sup.r_stop;
+    assert_true(ctrl_ssm_speed_limit(&cfg, (fw_real)NAN, m) == FW_R(0.0));
+    assert_true(ctrl_ssm_speed_limit(&cfg, SAFETY_D_FAR, m) == FW_REAL_MAX);
+    cfg.safety.sp_enabled = false;
+    assert_true(ctrl_ssm_speed_limit(&cfg, FW_R(0.5), m) == FW_REAL_MAX);
 }
 
 /* k is the tightest of the per-volume bounds, each at its own separation (the closest volume at
  * d_cond, the others at d_cond plus their gap); a volume nothing moves toward, or one that is
  * not there, does not bind. */
+/* verifies: REQ-SSM-001 */
 static void test_k_is_the_tightest_bound_over_the_persons_volumes(void **state)
 {
     (void)state;
@@ -265,9 +272,11 @@ static void check_continuous(uint32_t sc, fw_real dt)
     assert_true(r.m.n_stops <= so.m.n_stops);
 }
 
+/* verifies: REQ-SSM-001 */
 static void test_s4_slows_instead_of_stopping_at_1ms(void **state) { (void)state; check_continuous(4u, FW_R(0.001)); }
 static void test_s4_slows_instead_of_stopping_at_5ms(void **state) { (void)state; check_continuous(4u, FW_R(0.005)); }
 static void test_s2_slows_instead_of_stopping_at_1ms(void **state) { (void)state; check_continuous(2u, FW_R(0.001)); }
+/* verifies: REQ-SSM-001 */
 static void test_s2_slows_instead_of_stopping_at_5ms(void **state) { (void)state; check_continuous(2u, FW_R(0.005)); }
 
 int main(void)

@@ -13,6 +13,7 @@ static void move_until(loop_t *L, uint32_t ticks)
     }
 }
 
+/* verifies: REQ-OVR-001 */
 static void test_an_overrun_at_tick_k_holds_last_safe_at_k_plus_1(void **state)
 {
     (void)state;
@@ -65,6 +66,7 @@ static void test_an_overrun_at_tick_k_holds_last_safe_at_k_plus_1(void **state)
     assert_true(A.out.motion_allowed);
 }
 
+/* verifies: REQ-OVR-002 */
 static void test_two_consecutive_overruns_fault_and_release_needs_clean_ticks(void **state)
 {
     (void)state;
@@ -123,6 +125,7 @@ static void check_startup_release_dwell(fw_real dt)
     assert_int_equal(sc.t_release_ticks, (uint32_t)lround(0.05 / (double)dt));
 }
 
+/* verifies: REQ-SUP-003 */
 static void test_release_dwell_is_exact_to_the_tick_at_1ms(void **state) { (void)state; check_startup_release_dwell(FW_R(0.001)); }
 static void test_release_dwell_is_exact_to_the_tick_at_5ms(void **state) { (void)state; check_startup_release_dwell(FW_R(0.005)); }
 
@@ -161,13 +164,15 @@ static void check_stale_stream(fw_real dt)
     assert_true(age_before <= L.cfg.safety.human.lat_thr_us);
 }
 
+/* verifies: REQ-DAT-002 */
 static void test_a_stale_human_stream_faults_after_exactly_lat_thr_at_1ms(void **state) { (void)state; check_stale_stream(FW_R(0.001)); }
 static void test_a_stale_human_stream_faults_after_exactly_lat_thr_at_5ms(void **state) { (void)state; check_stale_stream(FW_R(0.005)); }
 
 /* A stale stream while the LSPB moves (S4, FREEZE): FAULT stops the command in joint space
  * (hold-last-safe); once it is at rest, nothing moves until the release: not in FAULT, and
  * not in the HOLD the FAULT clears into (the LSPB's pause is halted with the command; before,
- * HOLD commanded the pause's leftover feed-forward from rest: campaign seed 136, 0.05 m/s). */
+ * HOLD commanded the pause's leftover feed-forward from rest: campaign seed 136, 0.05 m/s).
+ * verifies: REQ-SUP-001 */
 static void check_hold_after_fault_starts_from_rest(fw_real dt)
 {
     static loop_t L;

@@ -20,7 +20,8 @@
  *     max(T_release, t_restart) ticks of clearance, so no three stops lie within t_restart
  *     ticks (t_restart > 0).
  * A failing sequence is printed (seed, configuration, the last ticks) before the test fails.
- * The supervisor is integer logic, so the float build checks the same things exactly. */
+ * The supervisor is integer logic, so the float build checks the same things exactly.
+ * verifies: REQ-SUP-001, REQ-SUP-002, REQ-SUP-003, REQ-SUP-005, REQ-SUP-006, REQ-SUP-007, REQ-SUP-008 */
 #include "test_support.h"
 
 #include "safety.h"

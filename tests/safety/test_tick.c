@@ -80,6 +80,7 @@ static void until_moving(chain_t *c)
     assert_true(c->out.sup.task_enabled);
 }
 
+/* verifies: REQ-SUP-001, REQ-SUP-002 */
 static void test_a_person_walking_up_stops_the_robot_on_the_first_sample_at_r_stop(void **state)
 {
     (void)state;
@@ -156,6 +157,7 @@ static void inject(chain_t *c, bad_t b)
     c->k++;
 }
 
+/* verifies: REQ-DAT-003, REQ-SUP-006 */
 static void test_every_bad_input_ends_in_fault_with_its_cause_and_never_in_motion(void **state)
 {
     (void)state;
@@ -211,6 +213,7 @@ static void test_every_bad_input_ends_in_fault_with_its_cause_and_never_in_motio
     }
 }
 
+/* verifies: REQ-OVR-002 */
 static void test_two_consecutive_overruns_fault_and_one_does_not(void **state)
 {
     (void)state;
@@ -227,6 +230,7 @@ static void test_two_consecutive_overruns_fault_and_one_does_not(void **state)
     assert_false(c.out.sup.task_enabled);
 }
 
+/* verifies: REQ-DAT-002 */
 static void test_a_silent_stream_faults_after_exactly_lat_thr(void **state)
 {
     (void)state;
@@ -253,6 +257,7 @@ static void test_a_silent_stream_faults_after_exactly_lat_thr(void **state)
     assert_false(c.out.sup.task_enabled);
 }
 
+/* verifies: REQ-SP-002 */
 static void test_moving_toward_the_person_raises_the_stop_radius_by_s_p(void **state)
 {
     (void)state;
@@ -296,6 +301,7 @@ static void test_without_a_person_the_robot_tracks_freely(void **state)
     assert_int_equal(c.out.data_cause, SAFETY_CAUSE_NONE);
 }
 
+/* verifies: REQ-SUP-009, REQ-DAT-003 */
 static void test_an_inconsistent_configuration_is_refused_and_never_moves(void **state)
 {
     (void)state;
@@ -314,6 +320,21 @@ static void test_an_inconsistent_configuration_is_refused_and_never_moves(void *
     chain_init(&c);
     c.cfg.sup.r_release = FW_R(0.2); /* release inside the stop band */
     assert_int_equal(safety_init(&c.s, &c.cfg), FW_ERR_ARG);
+    /* each field of the chain's own checks, one at a time */
+    for (int k = 0; k < 6; k++) {
+        chain_init(&c);
+        switch (k) {
+        case 0: c.cfg.T_W_B.p.v[2] = (fw_real)NAN; break;   /* base pose not finite */
+        case 1: c.cfg.dq_abs_max_scale = FW_R(0.0); break;  /* no plausible joint speed */
+        case 2: c.cfg.q_tol = FW_R(-0.01); break;           /* negative joint-limit tolerance */
+        case 3: c.cfg.dist.rho_r = FW_R(-0.01); break;      /* negative robot padding */
+        case 4: c.cfg.dist.tau = FW_R(0.0); break;          /* smooth minimum without a scale */
+        default: c.cfg.dist.tau = (fw_real)INFINITY; break;
+        }
+        if (safety_init(&c.s, &c.cfg) != FW_ERR_ARG) {
+            fail_msg("case %d: safety_init accepted a broken configuration", k);
+        }
+    }
     for (int i = 0; i < 100; i++) {
         c.in.now_us = i * DT_US;
         assert_int_equal(safety_step(&c.s, &c.cfg, &c.in, &c.out), FW_ERR_ARG);
