@@ -33,6 +33,8 @@ static void any_state(safety_sup_state_t *s, bool corrupt)
     s->caution_run = Frama_C_unsigned_int_interval(0u, UINT32_MAX);
     s->clean_run = Frama_C_unsigned_int_interval(0u, UINT32_MAX);
     s->overrun_run = Frama_C_unsigned_int_interval(0u, UINT32_MAX);
+    s->since_stop = Frama_C_unsigned_int_interval(0u, UINT32_MAX);
+    s->restart_guard = any_bool();
     s->acked = any_bool();
     s->ack_prev = any_bool();
     s->transitions = Frama_C_unsigned_int_interval(0u, UINT32_MAX);
@@ -63,6 +65,7 @@ static void valid_cfg(safety_sup_cfg_t *c)
     c->t_caution_ticks = Frama_C_unsigned_int_interval(1u, 1000000u);
     c->t_rec_ticks = Frama_C_unsigned_int_interval(1u, 1000000u);
     c->t_fault_clear_ticks = Frama_C_unsigned_int_interval(1u, 1000000u);
+    c->t_restart_ticks = Frama_C_unsigned_int_interval(0u, 1000000u);
     c->fault_ack_required = any_bool();
     c->hold_policy = any_bool() ? SAFETY_HOLD_RESHAPE : SAFETY_HOLD_FREEZE;
     c->caution_speed_min = any_real(0.0, 1.0);
@@ -82,6 +85,7 @@ static void any_cfg(safety_sup_cfg_t *c, bool t_rec_zero)
     c->t_caution_ticks = Frama_C_unsigned_int_interval(0u, UINT32_MAX);
     c->t_rec_ticks = t_rec_zero ? 0u : Frama_C_unsigned_int_interval(1u, UINT32_MAX);
     c->t_fault_clear_ticks = Frama_C_unsigned_int_interval(0u, UINT32_MAX);
+    c->t_restart_ticks = Frama_C_unsigned_int_interval(0u, UINT32_MAX);
     c->fault_ack_required = any_bool();
     c->hold_policy = (safety_hold_policy_t)Frama_C_interval(0, 3);
     c->caution_speed_min = any_real(-1e30, 1e30);
