@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import hashlib
 import json
 import os
 import subprocess
@@ -76,7 +77,9 @@ def main(argv=None) -> int:
     meta = {"commit": commit, "date": date, "settings": settings, "overlays": a.overlay, "seeds": [seeds.start, seeds.stop],
             "digest": dig, "wall_s": info.wall_s, "workers": info.workers, "scheduler": info.scheduler,
             "chunks_total": info.chunks_total, "chunks_reused": info.chunks_reused, "chunk_size": a.chunk,
-            "load": f"{load0[0]:.1f} at start, {load1[0]:.1f} at the end (1-min load average, 2 cores shared)"}
+            "load": f"{load0[0]:.1f} at start, {load1[0]:.1f} at the end (1-min load average, 2 cores shared)",
+            "fwcampaign_sha256": hashlib.sha256((REPO / "build" / "bin" / "fwcampaign").read_bytes()).hexdigest(),
+            "chunk_dir": info.chunk_dir}
     out.mkdir(parents=True, exist_ok=True)
     (out / "results.json").write_text(json.dumps({"meta": meta, "summary": s}, indent=1, sort_keys=True) + "\n")
     with open(out / "violations.jsonl", "w") as f:

@@ -121,7 +121,8 @@ def write_markdown(path: Path, s: dict, meta: dict) -> None:
              f"per episode; {s['episodes'] / max(1e-9, meta.get('wall_s', 1e-9)):.1f} episodes/s; "
              f"chunks {meta.get('chunks_total', '?')} ({meta.get('chunks_reused', 0)} reused); machine load while it ran: "
              f"{meta.get('load', '?')}")
-    L.append(f"- digest `{meta.get('digest', '?')}`")
+    L.append(f"- digest `{meta.get('digest', '?')}`; fwcampaign SHA-256 `{meta.get('fwcampaign_sha256', '?')[:16]}`; "
+             f"seeds {meta.get('seeds')}")
     L.append(f"- inside the assumption: {s['inside']}, outside: {s['outside']}, refused episodes: {s['errors']}")
     L.append("")
     L.append("## Violations (episodes with at least one)")
