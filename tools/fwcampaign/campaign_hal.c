@@ -1,5 +1,5 @@
-/* campaign_hal.c - fwcampaign's cycle counter: a virtual clock (runs are deterministic, docs/
- * DESIGN.md §3) with the overrun injection of campaign_run.h: while armed, each read advances
+/* campaign_hal.c - fwcampaign's cycle counter: a virtual clock (runs are deterministic,
+ * docs/DESIGN.md §3) with the overrun injection of campaign_run.h: while armed, each read advances
  * the counter by 50 ms of cycles, so the armed tick exceeds any budget (beta T_c <= 6 ms). */
 #include <stdbool.h>
 

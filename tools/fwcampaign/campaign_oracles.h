@@ -7,7 +7,7 @@
 //   O1 contact in motion: exact true clearance <= 0 while the fastest robot point moves
 //      faster than 0.01 m/s.
 //   O2 stop in time: S_p = v_h (T_r + T_s) + v_r T_r + S_s + C + Z_d + Z_r (ISO/TS 15066
-//      §5.5.4, DESIGN 8), v_h = 1.6 m/s, T_s = T_s0 + v_r / a_stop, S_s = v_r^2 / (2 a_stop),
+//      clause 5.5.4, docs/DESIGN.md §8), v_h = 1.6 m/s, T_s = T_s0 + v_r / a_stop, S_s = v_r^2 / (2 a_stop),
 //      v_r the true witness's speed toward the person. Once the clearance is below S_p with the
 //      robot approaching (v_r > 0.01 m/s), v_r must drop below its value at that tick within
 //      ceil(T_r / dt) ticks (or the robot rest, or the clearance return above S_p), and from
@@ -47,7 +47,7 @@ struct OracleParams {
     double T_release;       // [s]
     double lat_thr = 0.1;   // [s] LAT_THR, docs/DESIGN.md §10 (the tracker's hold-last-good)
     double robot_timeout;   // [s] robot state missing this long -> FAULT (DESIGN: 0.1 s driver expiry)
-    double t_fault_clear;   // [s] the fault holds at least this long after its cause (DESIGN 8)
+    double t_fault_clear;   // [s] the fault holds at least this long after its cause (docs/DESIGN.md §8)
     uint32_t scenario;      // 1..5
 };
 

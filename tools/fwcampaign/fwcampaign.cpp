@@ -132,7 +132,7 @@ campaign::OracleParams oracle_params(const fw_scenario_t &sc)
     p.Z_r = static_cast<double>(sc.ctrl.safety.sp.Z_r);
     p.r_release = static_cast<double>(sc.ctrl.safety.sup.r_release);
     p.T_release = static_cast<double>(sc.ctrl.safety.sup.t_release);
-    p.robot_timeout = 0.1;  // DESIGN §10: drake-franka-driver's command expiry
+    p.robot_timeout = 0.1;  // docs/DESIGN.md §10: the driver's command expiry
     p.t_fault_clear = static_cast<double>(sc.ctrl.safety.sup.t_fault_clear);
     p.scenario = sc.ctrl.scenario;
     return p;
