@@ -119,7 +119,7 @@ def test_runner_resumes_finished_chunks(tmp_path):
     assert info2.chunks_reused == 1 and d1 == d2
     # other settings: other chunk files (nothing reused)
     info3 = runner.RunInfo()
-    runner.run(range(0, 3), {"safety.r_stop_m": "0.3"}, out_dir=tmp_path, chunk_size=3, n_workers=1, info=info3)
+    runner.run(range(0, 3), {"safety.r_stop_m": "0.2"}, out_dir=tmp_path, chunk_size=3, n_workers=1, info=info3)
     assert info3.chunks_reused == 0 and info3.chunk_dir != info.chunk_dir
 
 
