@@ -14,6 +14,10 @@
 #                 (bit-reproducible); MODE=free-run: real-time pacing, fw_host --hal real
 #                 under SCHED_FIFO where permitted.
 # Exit status: 0 done, 1 a process failed or the firmware record is incomplete, 2 bad scenario.
+# OVERLAY="FILE [FILE...]" (make run OVERLAY=FILE): scenario keys over the scenario's, in order
+# (e.g. make calibrate's recommended.ini): fw_host --overlay, hostsim from the scenario as run
+# (fwsim --print-scenario); the run directory's scenario.ini is then the scenario as run, with
+# scenario-base.ini and overlay-N.ini beside it.
 # For tests: RUN_VIZ=0 skips the 3D scene; RUN_DURATION=S shortens the run; FW_HOST_ARGS="..." adds fw_host options (e.g. a tiny
 # record ring and a stalled writer, to see a drop fail the run).
 set -euo pipefail
@@ -26,12 +30,26 @@ case "$SCENARIO" in
 esac
 [[ -f "$SC_FILE" ]] || { echo "run: no scenario file $SC_FILE" >&2; exit 2; }
 
+OVERLAYS=()
+# shellcheck disable=SC2206
+[[ -n "${OVERLAY:-}" ]] && OVERLAYS=($OVERLAY)
+OV_ARGS=()
+for ov in "${OVERLAYS[@]}"; do
+  [[ -f "$ov" ]] || { echo "run: no overlay file $ov" >&2; exit 2; }
+  OV_ARGS+=(--overlay "$ov")
+done
+SC_RUN=$SC_FILE  # what hostsim's parameters are read from: the scenario as run
+if [[ ${#OV_ARGS[@]} -gt 0 ]]; then
+  SC_RUN=$(mktemp --suffix=.ini)
+  "$BUILD/bin/fwsim" --scenario "$SC_FILE" "${OV_ARGS[@]}" --print-scenario > "$SC_RUN" || exit 2
+fi
+
 MODE=${MODE:-lockstep}
 case "$MODE" in lockstep|free-run) ;; *) echo "run: MODE is lockstep or free-run, not $MODE" >&2; exit 2 ;; esac
 
 # What hostsim needs from the scenario: q0, trace, phase, duration, period, seed. A relative trace
 # path resolves as the firmware resolves it: next to the scenario file, then in its parents.
-eval "$("$VENV_PY" - "$SC_FILE" <<'PY'
+eval "$("$VENV_PY" - "$SC_RUN" <<'PY'
 import configparser, os, shlex, sys
 sys.path.insert(0, 'tools')
 from panda_facts import Q_READY  # Franka's ready pose, generated from firmware/kin
@@ -64,7 +82,13 @@ commit=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
 run_uid="$(date -u +%Y%m%dT%H%M%SZ)-$(basename "$SC_FILE" .ini)-$commit"
 RUN_DIR=runs/$run_uid
 mkdir -p "$RUN_DIR"
-cp "$SC_FILE" "$RUN_DIR/scenario.ini"
+if [[ $SC_RUN == "$SC_FILE" ]]; then
+  cp "$SC_FILE" "$RUN_DIR/scenario.ini"
+else  # the report and viz read scenario.ini: the scenario as run; the file and overlays beside it
+  mv "$SC_RUN" "$RUN_DIR/scenario.ini"
+  cp "$SC_FILE" "$RUN_DIR/scenario-base.ini"
+  for i in "${!OVERLAYS[@]}"; do cp "${OVERLAYS[$i]}" "$RUN_DIR/overlay-$((i + 1)).ini"; done
+fi
 [[ -n "$TRACE" ]] && cp "$TRACE" "$RUN_DIR/trace.csv"
 
 # A port of our own on loopback (ttl=0: nothing leaves the machine).
@@ -79,7 +103,7 @@ NICE=(); [[ $(id -u) -eq 0 ]] && NICE=(nice -n -10)
 # The cell key of this run: 32 random bytes as 64 hex digits, readable by the owner only.
 (umask 077 && od -An -N32 -tx1 /dev/urandom | tr -d ' \n' > "$RUN_DIR/cell.key" && echo >> "$RUN_DIR/cell.key")
 "${NICE[@]}" lcm-logger --lcm-url="$URL" -q -f "$RUN_DIR/run.lcmlog" & pids+=($!)
-FW_ARGS=(--scenario "$SC_FILE" --lcm-url "$URL" --status-timeout 1.0 --record "$RUN_DIR/fw.lcmlog" --key "$RUN_DIR/cell.key"
+FW_ARGS=(--scenario "$SC_FILE" "${OV_ARGS[@]}" --lcm-url "$URL" --status-timeout 1.0 --record "$RUN_DIR/fw.lcmlog" --key "$RUN_DIR/cell.key"
          --run-id "$run_uid" --git-commit "$commit")
 # shellcheck disable=SC2206
 [[ -n "${FW_HOST_ARGS:-}" ]] && FW_ARGS+=($FW_HOST_ARGS)
@@ -133,7 +157,7 @@ man = dict(run_uid=os.path.basename(run_dir), git_commit=commit, scenario=sc,
            mode=os.environ.get('MODE', 'lockstep'),
            logs={'fw.lcmlog': "the firmware's flight record (fw_host --record)",
                  'run.lcmlog': 'the bus as lcm-logger recorded it (SIM_TRUTH included)'},
-           processes=['hostsim', 'fw_host', 'lcm-logger'])
+           processes=['hostsim', 'fw_host', 'lcm-logger'], overlays=os.environ.get('OVERLAY', '').split())
 json.dump(man, open(os.path.join(run_dir, 'manifest.json'), 'w'), indent=2)
 PY
 

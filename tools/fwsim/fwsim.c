@@ -2,8 +2,13 @@
  * fwsim - the firmware on the kinematic plant in one process: no bus, deterministic, fast.
  * For what-if runs and parameter sweeps (issue 6).
  *
- *   fwsim --scenario FILE [--trace FILE] [--period 0.001] [--duration S] [--summary-json OUT]
- *         [--telemetry-csv OUT] [--ablate posture-only] [--ssm continuous|stop_only] [--quiet]
+ *   fwsim --scenario FILE [--overlay FILE]... [--trace FILE] [--period 0.001] [--duration S]
+ *         [--summary-json OUT] [--telemetry-csv OUT] [--ablate posture-only]
+ *         [--ssm continuous|stop_only] [--print-scenario] [--quiet]
+ *
+ * --overlay (repeatable, in order): an ini fragment of scenario keys over the scenario
+ * (fw_scenario_load_overlays, e.g. make calibrate's recommended.ini); --print-scenario writes
+ * the scenario as loaded, as one flat scenario text (fw_scenario_write), and exits.
  *
  * Options by getopt_long: a value follows its option or an '='; names spelled out in full.
  *
@@ -33,13 +38,18 @@ typedef struct {
     int ablate_posture_only;
     int quiet;
     int ssm; /* -1: the scenario's; else safety_ssm_t */
+    const char *overlays[SCENARIO_OVERLAYS_MAX];
+    uint32_t n_overlays;
+    int print_scenario;
 } options_t;
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: fwsim --scenario FILE [--trace FILE] [--period S] [--duration S]\n"
+    fprintf(f, "usage: fwsim --scenario FILE [--overlay FILE]... [--trace FILE] [--period S] [--duration S]\n"
                "             [--summary-json OUT|-] [--telemetry-csv OUT] [--ablate posture-only]\n"
-               "             [--ssm continuous|stop_only] [--quiet]\n"
+               "             [--ssm continuous|stop_only] [--print-scenario] [--quiet]\n"
+               "--overlay FILE: scenario keys over the scenario's (repeatable, in order, at most 8);\n"
+               "--print-scenario: write the scenario as loaded (one flat scenario text) and exit.\n"
                "Runs the firmware closed loop on the kinematic plant (deterministic, no bus) and\n"
                "writes the per-tick telemetry CSV and the run summary JSON.\n");
 }
@@ -65,7 +75,8 @@ static int spelled_out(const char *typed, const char *name)
 }
 
 enum {
-    OPT_HELP = 256, OPT_QUIET, OPT_SCENARIO, OPT_TRACE, OPT_SUMMARY, OPT_CSV, OPT_PERIOD, OPT_DURATION, OPT_ABLATE, OPT_SSM
+    OPT_HELP = 256, OPT_QUIET, OPT_SCENARIO, OPT_TRACE, OPT_SUMMARY, OPT_CSV, OPT_PERIOD, OPT_DURATION, OPT_ABLATE, OPT_SSM,
+    OPT_OVERLAY, OPT_PRINT_SCENARIO
 };
 
 static int parse_args(int argc, char **argv, options_t *o)
@@ -81,6 +92,8 @@ static int parse_args(int argc, char **argv, options_t *o)
         {"duration", required_argument, NULL, OPT_DURATION},
         {"ablate", required_argument, NULL, OPT_ABLATE},
         {"ssm", required_argument, NULL, OPT_SSM},
+        {"overlay", required_argument, NULL, OPT_OVERLAY},
+        {"print-scenario", no_argument, NULL, OPT_PRINT_SCENARIO},
         {NULL, 0, NULL, 0},
     };
     memset(o, 0, sizeof *o);
@@ -151,6 +164,17 @@ static int parse_args(int argc, char **argv, options_t *o)
                 rc = -1;
             }
             break;
+        case OPT_OVERLAY:
+            if (o->n_overlays >= SCENARIO_OVERLAYS_MAX) {
+                fprintf(stderr, "fwsim: at most %u --overlay files\n", SCENARIO_OVERLAYS_MAX);
+                rc = -1;
+            } else {
+                o->overlays[o->n_overlays++] = optarg;
+            }
+            break;
+        case OPT_PRINT_SCENARIO:
+            o->print_scenario = 1;
+            break;
         default:
             rc = -1;
             break;
@@ -213,9 +237,18 @@ int main(int argc, char **argv)
     }
     static fw_scenario_t sc;
     char err[CFG_ERR_LEN];
-    if (fw_scenario_load(o.scenario, (fw_real)o.period, &sc, err) != 0) {
+    if (fw_scenario_load_overlays(o.scenario, o.overlays, o.n_overlays, (fw_real)o.period, &sc, err) != 0) {
         fprintf(stderr, "fwsim: %s\n", err);
         return 2;
+    }
+    if (o.print_scenario) {
+        static char text[32768];
+        if (fw_scenario_write(&sc, text, sizeof text) != 0) {
+            fprintf(stderr, "fwsim: %s: the scenario does not fit in %zu bytes of text\n", o.scenario, sizeof text);
+            return 2;
+        }
+        fputs(text, stdout);
+        return 0;
     }
     if (o.ssm >= 0) {
         sc.ctrl.safety.sup.ssm = (safety_ssm_t)o.ssm; /* replaces the scenario's safety.ssm */

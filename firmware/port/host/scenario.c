@@ -2,6 +2,7 @@
 #define _XOPEN_SOURCE 700
 #include "scenario.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -175,22 +176,135 @@ static void apply(fw_scenario_t *s)
     }
 }
 
-int fw_scenario_parse(const char *name, const char *text, fw_real period_override_s, fw_scenario_t *out,
-                      char err[CFG_ERR_LEN])
+/* One key's value as scenario text into buf; 1 written, 0 omitted (a convenience scalar left
+ * unset, outside its range), -1 not writable. */
+static int write_value(const cfg_key_t *k, const unsigned char *field, char *buf, size_t n)
 {
+    int w = -1;
+    switch (k->type) {
+    case CFG_REAL: {
+        size_t used = 0u;
+        for (uint32_t i = 0u; i < k->count; i++) {
+            fw_real v;
+            memcpy(&v, field + i * sizeof v, sizeof v);
+            if ((k->count == 1u) && ((double)v < k->min || (double)v > k->max)) {
+                return 0;
+            }
+            /* the shortest of 15, 16, 17 significant digits that reads back as the same value */
+            for (int digits = 15; digits <= 17; digits++) {
+                w = snprintf(buf + used, n - used, "%s%.*g", (i > 0u) ? ", " : "", digits, (double)v);
+                if (w < 0 || (size_t)w >= n - used) {
+                    return -1;
+                }
+                if ((fw_real)strtod(buf + used + ((i > 0u) ? 2u : 0u), NULL) == v) {
+                    break;
+                }
+            }
+            used += (size_t)w;
+        }
+        return 1;
+    }
+    case CFG_UINT32: {
+        uint32_t u;
+        memcpy(&u, field, sizeof u);
+        w = snprintf(buf, n, "%u", (unsigned)u);
+        break;
+    }
+    case CFG_BOOL: {
+        bool b;
+        memcpy(&b, field, sizeof b);
+        w = snprintf(buf, n, "%s", b ? "true" : "false");
+        break;
+    }
+    case CFG_ENUM: {
+        int32_t e;
+        memcpy(&e, field, sizeof e);
+        for (int32_t i = 0; k->names[i] != NULL; i++) {
+            if (i == e) {
+                w = snprintf(buf, n, "%s", k->names[i]);
+            }
+        }
+        break;
+    }
+    case CFG_STRING: {
+        const char *str = (const char *)field;
+        if (memchr(str, '\0', k->count) == NULL || str[0] == '\0' || strpbrk(str, "#\n\r") != NULL) {
+            return -1;
+        }
+        w = snprintf(buf, n, "%s", str);
+        break;
+    }
+    default:
+        return -1;
+    }
+    return (w >= 0 && (size_t)w < n) ? 1 : -1;
+}
+
+int fw_scenario_write(const fw_scenario_t *s, char *buf, size_t n)
+{
+    size_t used = 0u;
+    const char *section = "";
+    if (n == 0u) {
+        return -1;
+    }
+    buf[0] = '\0';
+    for (size_t i = 0u; i < N_KEYS; i++) { /* the table is grouped by section */
+        const cfg_key_t *k = &KEYS[i];
+        char value[512];
+        const int got = write_value(k, (const unsigned char *)s + k->offset, value, sizeof value);
+        if (got < 0) {
+            return -1;
+        }
+        if (got == 0) {
+            continue;
+        }
+        const int head = strcmp(section, k->section) != 0;
+        const int w = snprintf(buf + used, n - used, "%s%s%s%s = %s\n", head ? "[" : "", head ? k->section : "",
+                               head ? "]\n" : "", k->key, value);
+        if (w < 0 || (size_t)w >= n - used) {
+            return -1;
+        }
+        used += (size_t)w;
+        section = k->section;
+    }
+    return 0;
+}
+
+/* Every layer in order over the struct: a key a later layer sets replaces the earlier value,
+ * keys it leaves alone keep theirs (cfg_ini_parse writes only the keys a text names). */
+static int parse_all(const char *const names[], const char *const texts[], uint32_t n, fw_scenario_t *s,
+                     char err[CFG_ERR_LEN])
+{
+    for (uint32_t i = 0u; i < n; i++) {
+        if (cfg_ini_parse(names[i], texts[i], KEYS, N_KEYS, s, sizeof *s, err) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int fw_scenario_parse_layers(const char *const names[], const char *const texts[], uint32_t n_layers,
+                             fw_real period_override_s, fw_scenario_t *out, char err[CFG_ERR_LEN])
+{
+    if (n_layers < 1u || n_layers > 1u + SCENARIO_OVERLAYS_MAX) {
+        snprintf(err, CFG_ERR_LEN, "%s: 1 scenario and at most %u overlays, not %u layers",
+                 (n_layers >= 1u) ? names[0] : "scenario", SCENARIO_OVERLAYS_MAX, (unsigned)n_layers);
+        return -1;
+    }
+    const char *name = names[0];
     fw_scenario_t *s = malloc(sizeof *s);
     if (s == NULL) {
         snprintf(err, CFG_ERR_LEN, "%s: out of memory", name);
         return -1;
     }
-    /* pass 1: the id and the period pick the defaults; pass 2: the file over those defaults */
+    /* pass 1: the id and the period pick the defaults; pass 2: the layers over those defaults */
     defaults(s, 1u, FW_R(0.001));
-    int rc = cfg_ini_parse(name, text, KEYS, N_KEYS, s, sizeof *s, err);
+    int rc = parse_all(names, texts, n_layers, s, err);
     if (rc == 0) {
         const uint32_t id = s->ctrl.scenario;
         const fw_real dt = (period_override_s > FW_R(0.0)) ? period_override_s : s->ctrl.dt;
         defaults(s, id, dt);
-        rc = cfg_ini_parse(name, text, KEYS, N_KEYS, s, sizeof *s, err);
+        rc = parse_all(names, texts, n_layers, s, err);
         s->ctrl.dt = dt; /* the override wins over the file */
     }
     if (rc == 0) {
@@ -217,6 +331,14 @@ int fw_scenario_parse(const char *name, const char *text, fw_real period_overrid
     }
     free(s);
     return rc;
+}
+
+int fw_scenario_parse(const char *name, const char *text, fw_real period_override_s, fw_scenario_t *out,
+                      char err[CFG_ERR_LEN])
+{
+    const char *names[1] = {name};
+    const char *texts[1] = {text};
+    return fw_scenario_parse_layers(names, texts, 1u, period_override_s, out, err);
 }
 
 static int readable(const char *p)
@@ -270,12 +392,13 @@ static int resolve_trace(const char *scenario_path, fw_scenario_t *s, char err[C
     return -1;
 }
 
-int fw_scenario_load(const char *path, fw_real period_override_s, fw_scenario_t *out, char err[CFG_ERR_LEN])
+/* The whole file as a string (malloc), or NULL with err. */
+static char *slurp(const char *path, char err[CFG_ERR_LEN])
 {
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
         snprintf(err, CFG_ERR_LEN, "%.200s: cannot open", path);
-        return -1;
+        return NULL;
     }
     char *text = NULL;
     size_t len = 0;
@@ -288,13 +411,42 @@ int fw_scenario_load(const char *path, fw_real period_override_s, fw_scenario_t 
     fclose(f);
     if (mem == NULL) {
         snprintf(err, CFG_ERR_LEN, "%.200s: out of memory", path);
-        return -1;
+        return NULL;
     }
     fclose(mem);
-    int rc = fw_scenario_parse(path, text, period_override_s, out, err);
-    free(text);
+    return text;
+}
+
+int fw_scenario_load_overlays(const char *path, const char *const overlays[], uint32_t n_overlays,
+                              fw_real period_override_s, fw_scenario_t *out, char err[CFG_ERR_LEN])
+{
+    if (n_overlays > SCENARIO_OVERLAYS_MAX) {
+        snprintf(err, CFG_ERR_LEN, "%.200s: at most %u overlays, not %u", path, SCENARIO_OVERLAYS_MAX,
+                 (unsigned)n_overlays);
+        return -1;
+    }
+    const char *names[1u + SCENARIO_OVERLAYS_MAX];
+    char *texts[1u + SCENARIO_OVERLAYS_MAX] = {NULL};
+    const uint32_t n = 1u + n_overlays;
+    int rc = 0;
+    for (uint32_t i = 0u; i < n && rc == 0; i++) {
+        names[i] = (i == 0u) ? path : overlays[i - 1u];
+        texts[i] = slurp(names[i], err);
+        rc = (texts[i] != NULL) ? 0 : -1;
+    }
+    if (rc == 0) {
+        rc = fw_scenario_parse_layers(names, (const char *const *)texts, n, period_override_s, out, err);
+    }
+    for (uint32_t i = 0u; i < n; i++) {
+        free(texts[i]);
+    }
     if (rc == 0) {
         rc = resolve_trace(path, out, err);
     }
     return rc;
+}
+
+int fw_scenario_load(const char *path, fw_real period_override_s, fw_scenario_t *out, char err[CFG_ERR_LEN])
+{
+    return fw_scenario_load_overlays(path, NULL, 0u, period_override_s, out, err);
 }

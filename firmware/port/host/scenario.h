@@ -49,6 +49,27 @@ int fw_scenario_load(const char *path, fw_real period_override_s, fw_scenario_t 
 int fw_scenario_parse(const char *name, const char *text, fw_real period_override_s, fw_scenario_t *out,
                       char err[CFG_ERR_LEN]);
 
+/* Overlays (issue 14): ini fragments of scenario keys (make calibrate's recommended.ini, a cell's
+ * own radii) read after the scenario, in order, by the same strict loader: a key an overlay sets
+ * replaces the scenario's (or an earlier overlay's) value, keys it leaves alone keep theirs; an
+ * unknown key, a bad value or a duplicate within one file is refused with overlay:line. The
+ * consistency checks run once, on the result. A relative human.trace resolves against the
+ * scenario file (`path`), wherever the overlay that names it lives. */
+#define SCENARIO_OVERLAYS_MAX 8u
+int fw_scenario_load_overlays(const char *path, const char *const overlays[], uint32_t n_overlays,
+                              fw_real period_override_s, fw_scenario_t *out, char err[CFG_ERR_LEN]);
+/* The same from texts: names[0]/texts[0] the scenario, then the overlays (1 + at most
+ * SCENARIO_OVERLAYS_MAX layers). */
+int fw_scenario_parse_layers(const char *const names[], const char *const texts[], uint32_t n_layers,
+                             fw_real period_override_s, fw_scenario_t *out, char err[CFG_ERR_LEN]);
+/* The scenario as one flat scenario text: every key of the table with the struct's value
+ * (numbers to the fewest of 15-17 significant digits that read back exactly; a convenience key
+ * left unset is omitted), so that
+ * fw_scenario_parse of the text gives the same configuration (fw_host records it in the run
+ * manifest when overlays were applied, so replay needs no overlay). 0, or -1 if it does not fit
+ * in n bytes or a string value cannot be written. */
+int fw_scenario_write(const fw_scenario_t *s, char *buf, size_t n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -47,6 +47,8 @@ static void on_signal(int sig)
 }
 
 typedef struct {
+    const char *overlays[SCENARIO_OVERLAYS_MAX];
+    uint32_t n_overlays;
     const char *scenario, *url, *record, *run_id, *git_commit, *hal, *key;
     double period, status_timeout, idle_exit, startup_timeout, skel_source, cell_id, seq_window;
     int insecure;
@@ -147,6 +149,9 @@ static void usage(FILE *f)
             "usage: fw_host --scenario FILE [options]\n"
             "\n"
             "  --scenario FILE        scenario INI (data/scenarios/*.ini)\n"
+            "  --overlay FILE         scenario keys over the scenario's (repeatable, in order, at most\n"
+            "                         8; e.g. make calibrate's recommended.ini); the manifest then\n"
+            "                         records the scenario as run, so replay needs no overlay\n"
             "  --key FILE             the cell's key (64 hex digits, mode 600): HUMAN_SKELETON and\n"
             "                         TASK_COMMAND must carry its HMAC-SHA256 tag\n"
             "  --insecure-no-auth     development only: accept untagged safety inputs (stated in the\n"
@@ -198,6 +203,7 @@ static int parse(int argc, char **argv, opts_t *o)
         {"record-stall-ms", required_argument, NULL, 'S'}, {"run-id", required_argument, NULL, 'I'},
         {"git-commit", required_argument, NULL, 'g'}, {"rt-priority", required_argument, NULL, 'P'},
         {"cpu", required_argument, NULL, 'c'},      {"key", required_argument, NULL, 'K'},
+        {"overlay", required_argument, NULL, 'O'},
         {"insecure-no-auth", no_argument, NULL, 'N'}, {"cell-id", required_argument, NULL, 'C'},
         {"seq-window", required_argument, NULL, 'W'}, {NULL, 0, NULL, 0},
     };
@@ -226,6 +232,14 @@ static int parse(int argc, char **argv, opts_t *o)
         case 'h': usage(stdout); exit(0);
         case 'q': o->quiet = 1; break;
         case 's': o->scenario = optarg; break;
+        case 'O':
+            if (o->n_overlays >= SCENARIO_OVERLAYS_MAX) {
+                fprintf(stderr, "fw_host: at most %u --overlay files\n", SCENARIO_OVERLAYS_MAX);
+                rc = -1;
+            } else {
+                o->overlays[o->n_overlays++] = optarg;
+            }
+            break;
         case 'u': o->url = optarg; break;
         case 'r': o->record = optarg; break;
         case 'I': o->run_id = optarg; break;
@@ -325,7 +339,13 @@ static int start_record(app_t *a, const opts_t *o, const fw_scenario_t *sc, int 
 {
     const size_t n_commit = strlen(o->git_commit);
     const int dirty = (n_commit > 6u) && (strcmp(o->git_commit + n_commit - 6u, "-dirty") == 0);
-    const fwh_manifest_in_t mi = {o->run_id, o->git_commit, dirty, o->scenario, sc, &a->h.cfg, o->hal, argc, argv};
+    static char flat[32768]; /* with overlays: the scenario as run, one text (replay reads it) */
+    if (o->n_overlays > 0u && fw_scenario_write(sc, flat, sizeof flat) != 0) {
+        fprintf(stderr, "fw_host: %s: the scenario as run does not fit the manifest\n", o->scenario);
+        return -1;
+    }
+    const fwh_manifest_in_t mi = {o->run_id, o->git_commit, dirty, o->scenario, sc, &a->h.cfg, o->hal, argc, argv,
+                                  (o->n_overlays > 0u) ? flat : NULL};
     uint8_t *man = NULL;
     const char *why = NULL;
     const int n = fwh_manifest_encode(&mi, &man, &why);
@@ -389,7 +409,7 @@ int main(int argc, char **argv)
     }
     static fw_scenario_t sc;
     char err[CFG_ERR_LEN];
-    if (fw_scenario_load(o.scenario, (fw_real)o.period, &sc, err) != 0) {
+    if (fw_scenario_load_overlays(o.scenario, o.overlays, o.n_overlays, (fw_real)o.period, &sc, err) != 0) {
         fprintf(stderr, "fw_host: %s\n", err);
         return 2;
     }

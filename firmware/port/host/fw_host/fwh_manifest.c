@@ -53,7 +53,10 @@ int fwh_manifest_encode(const fwh_manifest_in_t *in, uint8_t **buf, const char *
 {
     *buf = NULL;
     size_t sc_len = 0, tr_len = 0;
-    char *sc_text = slurp(in->scenario_path, &sc_len);
+    char *sc_text = (in->scenario_text != NULL) ? strdup(in->scenario_text) : slurp(in->scenario_path, &sc_len);
+    if (sc_text != NULL && in->scenario_text != NULL) {
+        sc_len = strlen(sc_text);
+    }
     if (sc_text == NULL) {
         *why = "cannot read the scenario file for the manifest";
         return -1;

@@ -22,6 +22,8 @@ typedef struct {
     const char *hal;           /* "virtual" or "real" */
     int argc;
     char **argv;
+    const char *scenario_text; /* NULL: the scenario file's bytes; else the scenario as run (with
+                                  --overlay: fw_scenario_write's flat text, which replay parses) */
 } fwh_manifest_in_t;
 
 /* Encode the manifest into *buf (allocated, free() it). Returns its length, or -1 with *why. */
