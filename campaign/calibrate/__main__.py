@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import hashlib
 import json
 import os
 import sys
@@ -125,17 +126,18 @@ def main(argv=None) -> int:
             pts.insert(1, {"name": "dwell0", "settings": {"t_release_s": "0"}, "vars": None})
         seeds = range(a.seed_base, a.seed_base + a.n)
         load0 = os.getloadavg()[0]
+        commit = _commit()  # the tree the sweep ran from (taken before it runs)
+        fw_hash = hashlib.sha256(runner.FWCAMPAIGN.read_bytes()).hexdigest()
         res = evaluate(pts, seeds, overlays=[str(Path(f).resolve()) for f in a.overlay], strict_o4=a.strict_o4,
                        overhead_cap=a.overhead_cap, completion_drop=a.completion_drop, work=a.work,
                        scheduler=a.scheduler, workers=a.workers, chunk=a.chunk)
     except (runner.CampaignError, OSError, ValueError) as e:
         print(f"calibrate: {e}", file=sys.stderr)
         return 2
-    commit = _commit()
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
     out = Path(a.out) if a.out else DEFAULT_OUT / f"{date}-{commit}"
     out.mkdir(parents=True, exist_ok=True)
-    res["meta"] = {"commit": commit, "date": date, "seeds": [seeds.start, seeds.stop], "n_episodes": a.n,
+    res["meta"] = {"commit": commit, "fwcampaign_sha256": fw_hash, "date": date, "seeds": [seeds.start, seeds.stop], "n_episodes": a.n,
                    "overlays": [str(Path(f).resolve()) for f in a.overlay], "strict_o4": a.strict_o4, "overhead_cap": a.overhead_cap,
                    "completion_drop": a.completion_drop, "wall_s": res.pop("wall_s"),
                    "workers": a.workers or (os.cpu_count() if not a.scheduler else "scheduler"),
