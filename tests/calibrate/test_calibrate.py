@@ -64,7 +64,7 @@ def test_a_3_point_sweep_marks_the_zero_dwell_point_infeasible_and_never_recomme
 
 def test_zero_dwell_setting_is_refused_by_the_firmware_and_infeasible(tmp_path):
     pts = [{"name": "thesis", "settings": {}}, {"name": "zero", "settings": {"t_release_s": "0"}}]
-    res = cal.evaluate(pts, range(108, 110), workers=1, chunk=2, work=str(tmp_path), log=lambda *_: None)
+    res = cal.evaluate(pts, range(110, 112), workers=1, chunk=2, work=str(tmp_path), log=lambda *_: None)
     by = {p["name"]: p for p in res["points"]}
     assert by["zero"]["refused"] and "invalid scenario" in by["zero"]["refused"]
     assert not by["zero"]["feasible"] and res["selection"]["recommended"] == "thesis"
