@@ -33,7 +33,10 @@ static const char *const SSMS[] = {"continuous", "stop_only", NULL};
 #define STR(sec, key, field) {sec, key, CFG_STRING, OFF(field), sizeof(((fw_scenario_t *)0)->field), 0.0, 0.0, NULL}
 
 /* Units are in the key names: _m, _s, _mps, _mps2, _mps3, _radps, _radps2, _radps3, _deg,
- * _rad, _per_s (1/s), _hz. */
+ * _rad, _per_s (1/s), _hz.
+ * Every key may also come from an overlay (fw_scenario_load_overlays; fwsim, fw_host and
+ * fwcampaign --overlay FILE, make run OVERLAY=FILE): an ini fragment of these keys read after
+ * the scenario, whose keys replace the scenario's (make calibrate writes one: recommended.ini). */
 static const cfg_key_t KEYS[] = {
     UINT("scenario", "id", ctrl.scenario, 1, 5),
     STR("scenario", "name", name),
