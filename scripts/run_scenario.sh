@@ -41,7 +41,7 @@ done
 SC_RUN=$SC_FILE  # what hostsim's parameters are read from: the scenario as run
 if [[ ${#OV_ARGS[@]} -gt 0 ]]; then
   SC_RUN=$(mktemp --suffix=.ini)
-  "$BUILD/bin/fwsim" --scenario "$SC_FILE" "${OV_ARGS[@]}" --print-scenario > "$SC_RUN" || exit 2
+  "$BUILD/bin/fwsim" --scenario "$SC_FILE" "${OV_ARGS[@]}" --print-scenario > "$SC_RUN" || { rm -f "$SC_RUN"; exit 2; }
 fi
 
 MODE=${MODE:-lockstep}

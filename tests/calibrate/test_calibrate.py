@@ -64,7 +64,8 @@ def test_a_3_point_sweep_marks_the_zero_dwell_point_infeasible_and_never_recomme
 
 def test_zero_dwell_setting_is_refused_by_the_firmware_and_infeasible(tmp_path):
     pts = [{"name": "thesis", "settings": {}}, {"name": "zero", "settings": {"t_release_s": "0"}}]
-    res = cal.evaluate(pts, range(110, 112), workers=1, chunk=2, work=str(tmp_path), log=lambda *_: None)
+    res = cal.evaluate(pts, range(110, 111), overlays=[TIGHT], workers=1, chunk=1, work=str(tmp_path),
+                       log=lambda *_: None)  # seed 110 completes its task: a time to complete
     by = {p["name"]: p for p in res["points"]}
     assert by["zero"]["refused"] and "invalid scenario" in by["zero"]["refused"]
     assert not by["zero"]["feasible"] and res["selection"]["recommended"] == "thesis"
@@ -122,3 +123,29 @@ def test_help_and_bad_input():
     p = subprocess.run([sys.executable, "-m", "campaign.calibrate", "--overlay", "/nonexistent.ini"], cwd=REPO,
                        capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(REPO)})
     assert p.returncode == 2 and "no such file" in p.stderr
+
+
+def test_make_run_takes_an_overlay_and_replay_reproduces_the_run_without_it(tmp_path):
+    """scripts/run_scenario.sh (make run) with OVERLAY: fw_host --overlay, the run's scenario.ini
+    is the scenario as run, and replay re-runs the record bit-exactly from its manifest alone."""
+    ov = tmp_path / "cell.ini"
+    ov.write_text("# a cell's radii\n[safety]\nr_stop_m = 0.22\nr_release_m = 0.26\n")
+    env = {**os.environ, "OVERLAY": str(ov), "RUN_VIZ": "0", "RUN_DURATION": "1"}
+    p = subprocess.run(["scripts/run_scenario.sh", "s4", str(BUILD)], cwd=REPO, capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr[-2000:]
+    run = next(line.split("run: ", 1)[1].strip() for line in p.stdout.splitlines() + p.stderr.splitlines()
+               if line.startswith("run: runs/"))
+    d = REPO / run
+    try:
+        sc = (d / "scenario.ini").read_text()
+        assert "r_stop_m = 0.22\n" in sc and "r_release_m = 0.26\n" in sc
+        assert "r_stop_m = 0.25" in (d / "scenario-base.ini").read_text() and (d / "overlay-1.ini").exists()
+        r = subprocess.run([str(BUILD / "bin" / "replay"), str(d)], cwd=REPO, capture_output=True, text=True)
+        assert r.returncode == 0 and "identical:" in r.stdout + r.stderr, r.stdout + r.stderr
+    finally:
+        subprocess.run(["rm", "-rf", str(d)], check=False)
+    bad = tmp_path / "bad.ini"
+    bad.write_text("[safety]\nr_stpo_m = 0.2\n")
+    p = subprocess.run(["scripts/run_scenario.sh", "s4", str(BUILD)], cwd=REPO, capture_output=True, text=True,
+                       env={**env, "OVERLAY": str(bad)})
+    assert p.returncode == 2 and "bad.ini:2: unknown key" in p.stderr
