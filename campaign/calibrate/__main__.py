@@ -65,10 +65,10 @@ def evaluate(points: list[dict], seeds: range, *, overlays=(), strict_o4=False, 
 
 
 def confirm(rec: dict, n: int, *, overlays=(), work=None, scheduler=None, workers=None, chunk=100,
-            strict_o4=False, why_partial="") -> dict:
+            strict_o4=False, why_partial="", fwcampaign=None) -> dict:
     t0 = time.monotonic()
     eps, dig = runner.run(range(0, n), rec["settings"], scheduler, work, overlays=overlays, breaks=rec.get("breaks", ()),
-                          chunk_size=chunk, n_workers=workers)
+                          chunk_size=chunk, n_workers=workers, fwcampaign=fwcampaign)
     m = metrics.point_metrics(eps, strict=strict_o4)
     return {"episodes": n, "seeds": [0, n], "digest": dig, "wall_s": time.monotonic() - t0, "metrics": m,
             "feasible": select.feasible(m), "why_partial": why_partial, "settings": rec["settings"]}
@@ -86,7 +86,7 @@ def _evidence(res: dict, rec: dict) -> list[str]:
             f"Completion {m['completion_rate']:.3f}, time to complete median {m['t_complete_median_s']:.3f} s "
             f"(thesis' settings {res['ref_t_median']:.3f} s), p95 {m['t_complete_p95_s']:.3f} s; stops/approach "
             f"{m['stops_per_approach']:.3f}; min true clearance {m['d_true_min_m']:.4f} m (p5 {m['d_true_min_p5_m']:.4f} m).",
-            "Apply: fwsim/fw_host/fwcampaign --overlay FILE, make run OVERLAY=FILE, or a scenario's [scenario] include."]
+            "Apply: fwsim, fw_host or fwcampaign --overlay FILE, or make run OVERLAY=FILE."]
 
 
 def main(argv=None) -> int:
@@ -109,6 +109,7 @@ def main(argv=None) -> int:
     ap.add_argument("--chunk", type=int, default=50, help="episodes per Dask task (default 50)")
     ap.add_argument("--out", help="results directory (default campaign/calibration/<date>-<commit>)")
     ap.add_argument("--work", default=str(runner.REPO / "build" / "calibrate"), help="finished chunks (resumable)")
+    ap.add_argument("--fwcampaign", help="the fwcampaign binary (default build/bin/fwcampaign)")
     ap.add_argument("--no-plots", action="store_true")
     a = ap.parse_args(argv)
     if a.n < 1 or a.points < 0:
@@ -127,10 +128,10 @@ def main(argv=None) -> int:
         seeds = range(a.seed_base, a.seed_base + a.n)
         load0 = os.getloadavg()[0]
         commit = _commit()  # the tree the sweep ran from (taken before it runs)
-        fw_hash = hashlib.sha256(runner.FWCAMPAIGN.read_bytes()).hexdigest()
+        fw_hash = hashlib.sha256(Path(a.fwcampaign or runner.FWCAMPAIGN).read_bytes()).hexdigest()
         res = evaluate(pts, seeds, overlays=[str(Path(f).resolve()) for f in a.overlay], strict_o4=a.strict_o4,
                        overhead_cap=a.overhead_cap, completion_drop=a.completion_drop, work=a.work,
-                       scheduler=a.scheduler, workers=a.workers, chunk=a.chunk)
+                       scheduler=a.scheduler, workers=a.workers, chunk=a.chunk, fwcampaign=a.fwcampaign)
     except (runner.CampaignError, OSError, ValueError) as e:
         print(f"calibrate: {e}", file=sys.stderr)
         return 2
@@ -159,7 +160,9 @@ def _finish(out: Path, res: dict, a) -> int:
             why = a.why_partial or ("" if a.confirm >= 30000 else "CPU time on the shared machine")
             res["confirmation"] = confirm(rec, a.confirm, overlays=res["meta"]["overlays"], work=a.work,
                                           scheduler=a.scheduler, workers=a.workers, strict_o4=res["meta"]["strict_o4"],
-                                          why_partial=why)
+                                          why_partial=why, fwcampaign=a.fwcampaign)
+            res["confirmation"]["fwcampaign_sha256"] = hashlib.sha256(
+                Path(a.fwcampaign or runner.FWCAMPAIGN).read_bytes()).hexdigest()
     if not a.no_plots:
         res["plots"] = plots.write_plots(out, res["points"], res["selection"])
     output.write_json(out / "results.json", res)
