@@ -50,9 +50,11 @@ class Spec:
         return a
 
     def key(self) -> str:
-        """A short hash of the spec: chunk files of another spec are never reused."""
+        """A short hash of the spec and of the fwcampaign binary itself: chunk files of another
+        spec or another build are never reused."""
+        binary = hashlib.sha256(Path(self.fwcampaign).read_bytes()).hexdigest()
         text = json.dumps({"settings": self.settings, "overlays": [Path(p).read_text() for p in self.overlays],
-                           "breaks": self.breaks}, sort_keys=True)
+                           "breaks": self.breaks, "fwcampaign_sha256": binary}, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
@@ -163,7 +165,7 @@ def run(seeds: Iterable[int], settings: dict | None = None, scheduler: str | Non
         else:
             workers = n_workers or os.cpu_count() or 1
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+                                   dashboard_address=":0")  # any free port: never clashes
             client = Client(cluster)
         try:
             info.scheduler = scheduler or "LocalCluster"

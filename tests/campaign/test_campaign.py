@@ -117,6 +117,10 @@ def test_runner_resumes_finished_chunks(tmp_path):
     info2 = runner.RunInfo()
     _, d2 = runner.run(range(0, 6), out_dir=tmp_path, chunk_size=3, n_workers=1, info=info2)
     assert info2.chunks_reused == 1 and d1 == d2
+    # other settings: other chunk files (nothing reused)
+    info3 = runner.RunInfo()
+    runner.run(range(0, 3), {"safety.r_stop_m": "0.3"}, out_dir=tmp_path, chunk_size=3, n_workers=1, info=info3)
+    assert info3.chunks_reused == 0 and info3.chunk_dir != info.chunk_dir
 
 
 def _free_port():
@@ -158,3 +162,18 @@ def test_dask_scheduler_and_worker_processes_give_the_local_digest(tmp_path):
                     p.wait(timeout=20)
                 except subprocess.TimeoutExpired:
                     p.kill()
+
+
+def test_fwsim_campaign_seed_reproduces_an_episode(tmp_path):
+    fwsim = BUILD / "bin" / "fwsim"
+    csv = tmp_path / "ep.csv"
+    p = subprocess.run([str(fwsim), "--campaign-seed", "3", "--telemetry-csv", str(csv), "--summary-json", "-", "--quiet"],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    summary = json.loads(p.stdout)
+    (e,) = episodes("--seeds", "3:4")
+    assert summary["scenario"] == e["scenario"] and summary["period_s"] == e["period_s"]
+    assert summary["ticks"] == e["ticks"] == len(csv.read_text().splitlines()) - 1
+    bad = subprocess.run([str(fwsim), "--campaign-seed", "3", "--scenario", "data/scenarios/s4.ini"], cwd=ROOT,
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "--campaign-seed" in bad.stderr
