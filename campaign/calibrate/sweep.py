@@ -63,7 +63,7 @@ def run_points(points: list[dict], seeds: range, *, work: str | None, scheduler:
         cluster = None
         if scheduler is None:
             cluster = LocalCluster(n_workers=n_workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+                                   dashboard_address=":0")  # any free port
         client = Client(scheduler or cluster)
         try:
             futs = {client.submit(runner.run_chunk, a, b, specs[name], key=f"calib-{specs[name].key()}-{a}-{b}",
