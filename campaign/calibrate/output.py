@@ -6,6 +6,11 @@ from pathlib import Path
 
 from campaign.calibrate.metrics import ORACLES
 
+
+def feasible_strict(p: dict) -> bool:
+    m = p["metrics"]
+    return not p.get("refused") and m["errors"] == 0 and m["episodes"] > 0 and m["violations_inside"] == 0
+
 SECTION = {"period_s": "timing"}  # every other swept key is in [safety]
 
 
@@ -68,9 +73,21 @@ def write_markdown(path: Path, res: dict) -> None:
          f"Admissible: feasible, completion at most {meta['completion_drop']:.0%} below the thesis' settings, mean paired "
          f"cycle-time overhead at most {meta['overhead_cap']:+.0%}. Recommended: the fastest Pareto point over (time to "
          "complete, stops per approach, false stops per approach, minimum true clearance p5).", ""]
+    if meta.get("provenance"):
+        L += [f"Provenance: {meta['provenance']}", ""]
+    if not meta["strict_o4"]:
+        strict = [p["name"] for p in pts if feasible_strict(p)]
+        L += [f"Counting every O4 window (--strict-o4), {len(strict)} of {len(pts)} points would be feasible"
+              + (f" ({', '.join(strict)})." if strict else ": every point that ran has sensor-fault stop-go inside "
+                 "the assumption, the thesis' settings included."), ""]
     rec = by.get(sel["recommended"]) if sel["recommended"] else None
     L += ["## The thesis' settings beside the recommendation", "", ROW_HEAD, _row(by["thesis"])]
-    if rec is not None:
+    if rec is not None and rec["name"] == "thesis":
+        L += ["", "Recommended: **the thesis' own settings** (the row above): no other admissible point is faster "
+              "(the `why` column below says what stopped each one), so this sweep shows no gain over them; "
+              "`recommended.ini` sets no key (every scenario keeps its defaults) and carries the evidence.",
+              f"Judged on digest `{rec['digest'][:16]}...`."]
+    elif rec is not None:
         L += [_row(rec), "", f"Recommended: **{rec['name']}**: {_settings_text(rec)}.",
               f"Overlay: `recommended.ini` (judged on digest `{rec['digest'][:16]}...`)."]
         t0, t1 = by["thesis"]["metrics"]["t_complete_median_s"], rec["metrics"]["t_complete_median_s"]
@@ -97,7 +114,8 @@ def write_markdown(path: Path, res: dict) -> None:
                                               f"{p['metrics']['violations']['outside'][o]}" for o in ORACLES) + " |"
             for p in pts), "",
           "Definitions: campaign/calibrate/metrics.py. Resume lag (thesis §8.2) is not in the episode lines and "
-          "is not reported. False stops are an upper bound (stops resting at a true clearance >= S_p(0) = 0.192 m).",
+          "is not reported. False stops are an upper bound (stops resting at a true clearance >= S_p(0) = 0.192 m). "
+          "d_min below 0 with O1 = 0: the person reached into a robot at rest (O1 judges contact in motion only).",
           "", "Plots: " + ", ".join(f"`{x}`" for x in res.get("plots", [])) + "."]
     path.write_text("\n".join(L) + "\n")
 
