@@ -70,7 +70,7 @@ def confirm(rec: dict, n: int, *, overlays=(), work=None, scheduler=None, worker
     eps, dig = runner.run(range(0, n), rec["settings"], scheduler, work, overlays=overlays, breaks=rec.get("breaks", ()),
                           chunk_size=chunk, n_workers=workers, fwcampaign=fwcampaign)
     m = metrics.point_metrics(eps, strict=strict_o4)
-    return {"episodes": n, "seeds": [0, n], "digest": dig, "wall_s": time.monotonic() - t0, "metrics": m,
+    return {"judged_episodes": metrics.judged_episodes(eps, strict_o4), "episodes": n, "seeds": [0, n], "digest": dig, "wall_s": time.monotonic() - t0, "metrics": m,
             "feasible": select.feasible(m), "why_partial": why_partial, "settings": rec["settings"]}
 
 
@@ -87,6 +87,16 @@ def _evidence(res: dict, rec: dict) -> list[str]:
             f"(thesis' settings {res['ref_t_median']:.3f} s), p95 {m['t_complete_p95_s']:.3f} s; stops/approach "
             f"{m['stops_per_approach']:.3f}; min true clearance {m['d_true_min_m']:.4f} m (p5 {m['d_true_min_p5_m']:.4f} m).",
             "Apply: fwsim, fw_host or fwcampaign --overlay FILE, or make run OVERLAY=FILE."]
+
+
+def confirmation_lines(conf: dict) -> list[str]:
+    bad = conf.get("judged_episodes") or []
+    head = (f"Confirmation: {conf['episodes']} episodes (seeds {conf['seeds'][0]}..{conf['seeds'][1] - 1}"
+            + ("" if conf["episodes"] >= 30000 else ", a partial run, not the full 30,000") + f"), digest {conf['digest']}:")
+    if bad:
+        return [head, f"NOT confirmed: {len(bad)} episodes inside the assumption with violations that count, seeds "
+                + ", ".join(str(b["seed"]) for b in bad) + " (results.md)."]
+    return [head, "0 violations that count inside the assumption."]
 
 
 def main(argv=None) -> int:
@@ -163,6 +173,7 @@ def _finish(out: Path, res: dict, a) -> int:
                                           why_partial=why, fwcampaign=a.fwcampaign)
             res["confirmation"]["fwcampaign_sha256"] = hashlib.sha256(
                 Path(a.fwcampaign or runner.FWCAMPAIGN).read_bytes()).hexdigest()
+            (out / "recommended.ini").write_text(output.overlay_text(rec, ev + confirmation_lines(res["confirmation"])))
     if not a.no_plots:
         res["plots"] = plots.write_plots(out, res["points"], res["selection"])
     output.write_json(out / "results.json", res)

@@ -97,6 +97,20 @@ def point_metrics(episodes: list[dict], strict: bool = False) -> dict:
     }
 
 
+def judged_episodes(episodes: list[dict], strict: bool = False) -> list[dict]:
+    """The episodes inside the assumption whose violations count against a point (feasibility)."""
+    out = []
+    for e in episodes:
+        if "error" in e or not e.get("inside") or not e.get("n_violations"):
+            continue
+        v = {o: n for o, n in e["violations"].items() if n and (strict or o != "O4" or not e.get("o4_sensor_fault"))}
+        if v:
+            out.append({"seed": e["seed"], "scenario": e.get("scenario"), "fault": e.get("fault"), "violations": v,
+                        "first": [f"{x['oracle']} t={x['t_s']} s: {x['reason']}" for x in e.get("first_violations", [])
+                                  if x["oracle"] in v]})
+    return out
+
+
 def paired_overhead(episodes: list[dict], reference: list[dict]) -> dict:
     """Time to complete against the reference point, episode by episode (same seeds)."""
     ref = {e["seed"]: e for e in reference if _task(e) and e.get("completed") and e.get("t_complete_s") is not None}

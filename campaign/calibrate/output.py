@@ -105,6 +105,16 @@ def write_markdown(path: Path, res: dict) -> None:
               + ("" if full else f": **a partial run, not the full 30,000-episode confirmation** ({conf['why_partial']})")
               + f"; digest `{conf['digest']}`; wall {conf['wall_s']:.0f} s.", "",
               ROW_HEAD, _row({"name": "confirmation", **conf})]
+        bad = conf.get("judged_episodes") or []
+        if bad:
+            L += ["", f"**The confirmation does not confirm the recommendation**: {len(bad)} episodes inside the "
+                  "assumption have violations that count (a 500-episode subset cannot show events this rare):", "",
+                  "| seed | scenario | fault | violations | first |", "|---|---|---|---|---|",
+                  *(f"| {b['seed']} | S{b['scenario']} | {b['fault']} | "
+                    + ", ".join(f"{o}: {n}" for o, n in b["violations"].items()) + " | "
+                    + "; ".join(x.replace("|", "/") for x in b["first"]) + " |" for b in bad)]
+        elif conf.get("feasible"):
+            L += ["", "The confirmation holds: 0 violations that count inside the assumption."]
     L += ["", "## Every point", "", ROW_HEAD, *(_row(p) for p in pts), "",
           "| point | settings | why |", "|---|---|---|",
           *(f"| {p['name']} | {_settings_text(p)} | {sel['why'].get(p['name'], '')} |" for p in pts), "",
