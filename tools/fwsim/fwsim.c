@@ -2,10 +2,17 @@
  * fwsim - the firmware on the kinematic plant in one process: no bus, deterministic, fast.
  * For what-if runs and parameter sweeps (issue 6).
  *
- *   fwsim --scenario FILE [--trace FILE] [--period 0.001] [--duration S] [--summary-json OUT]
- *         [--telemetry-csv OUT] [--ablate posture-only] [--ssm continuous|stop_only] [--quiet]
+ *   fwsim --scenario FILE [--overlay FILE]... [--trace FILE] [--period 0.001] [--duration S]
+ *         [--summary-json OUT] [--telemetry-csv OUT] [--ablate posture-only]
+ *         [--ssm continuous|stop_only] [--print-scenario] [--quiet]
  *   fwsim --campaign-seed N [--set KEY=VALUE]... [--overlay FILE]... [--break KEY=VALUE]...
  *         [--summary-json OUT] [--telemetry-csv OUT] [--quiet]
+ *
+ * --overlay (repeatable, in order, at most 8): an ini fragment of scenario keys; with --scenario
+ * over the scenario (fw_scenario_load_overlays, e.g. make calibrate's recommended.ini), with
+ * --campaign-seed over the episode's keys (--set wins over it, as in fwcampaign).
+ * --print-scenario writes the scenario as loaded, as one flat scenario text (fw_scenario_write),
+ * and exits.
  *
  * --campaign-seed N runs the safety campaign's episode N (tools/fwcampaign: the same generator,
  * person, sensor effects, fault and loop as build/bin/fwcampaign, and its --set / --overlay /
@@ -41,19 +48,24 @@ typedef struct {
     int ablate_posture_only;
     int quiet;
     int ssm; /* -1: the scenario's; else safety_ssm_t */
+    const char *overlays[SCENARIO_OVERLAYS_MAX]; /* --overlay, in order */
+    uint32_t n_overlays;
+    int print_scenario;
     int campaign;                 /* --campaign-seed given */
     unsigned long long campaign_seed;
-    settings_t *user;             /* --set / --overlay */
+    settings_t *user;             /* --set (and, with --campaign-seed, the overlays under them) */
     settings_t *broken;           /* --break */
 } options_t;
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: fwsim --scenario FILE [--trace FILE] [--period S] [--duration S]\n"
+    fprintf(f, "usage: fwsim --scenario FILE [--overlay FILE]... [--trace FILE] [--period S] [--duration S]\n"
                "             [--summary-json OUT|-] [--telemetry-csv OUT] [--ablate posture-only]\n"
-               "             [--ssm continuous|stop_only] [--quiet]\n"
+               "             [--ssm continuous|stop_only] [--print-scenario] [--quiet]\n"
                "       fwsim --campaign-seed N [--set KEY=VALUE]... [--overlay FILE]... [--break KEY=VALUE]...\n"
                "             [--summary-json OUT|-] [--telemetry-csv OUT] [--quiet]\n"
+               "--overlay FILE: scenario keys over the scenario's or the episode's (repeatable, in order,\n"
+               "at most 8); --print-scenario: write the scenario as loaded (one flat text) and exit.\n"
                "Runs the firmware closed loop on the kinematic plant (deterministic, no bus) and\n"
                "writes the per-tick telemetry CSV and the run summary JSON.\n");
 }
@@ -80,7 +92,7 @@ static int spelled_out(const char *typed, const char *name)
 
 enum {
     OPT_HELP = 256, OPT_QUIET, OPT_SCENARIO, OPT_TRACE, OPT_SUMMARY, OPT_CSV, OPT_PERIOD, OPT_DURATION, OPT_ABLATE, OPT_SSM,
-    OPT_CAMPAIGN_SEED, OPT_SET, OPT_OVERLAY, OPT_BREAK
+    OPT_CAMPAIGN_SEED, OPT_SET, OPT_OVERLAY, OPT_BREAK, OPT_PRINT_SCENARIO
 };
 
 /* The text of an --overlay file into the settings. */
@@ -120,6 +132,7 @@ static int parse_args(int argc, char **argv, options_t *o)
         {"set", required_argument, NULL, OPT_SET},
         {"overlay", required_argument, NULL, OPT_OVERLAY},
         {"break", required_argument, NULL, OPT_BREAK},
+        {"print-scenario", no_argument, NULL, OPT_PRINT_SCENARIO},
         {NULL, 0, NULL, 0},
     };
     static settings_t user, broken;
@@ -214,7 +227,15 @@ static int parse_args(int argc, char **argv, options_t *o)
             }
             break;
         case OPT_OVERLAY:
-            rc = overlay(o->user, optarg);
+            if (o->n_overlays >= SCENARIO_OVERLAYS_MAX) {
+                fprintf(stderr, "fwsim: at most %u --overlay files\n", SCENARIO_OVERLAYS_MAX);
+                rc = -1;
+            } else {
+                o->overlays[o->n_overlays++] = optarg;
+            }
+            break;
+        case OPT_PRINT_SCENARIO:
+            o->print_scenario = 1;
             break;
         default:
             rc = -1;
@@ -226,14 +247,27 @@ static int parse_args(int argc, char **argv, options_t *o)
     }
     if (o->campaign) {
         if (o->scenario != NULL || o->trace != NULL || o->period > 0.0 || o->duration > 0.0 || o->ablate_posture_only ||
-            o->ssm >= 0) {
+            o->ssm >= 0 || o->print_scenario) {
             fprintf(stderr, "fwsim: --campaign-seed takes the scenario from the episode (--set KEY=VALUE changes it)\n");
             return -1;
         }
+        /* the overlays under the --set keys (--set wins, as in fwcampaign) */
+        static settings_t layered;
+        settings_init(&layered);
+        for (uint32_t i = 0u; i < o->n_overlays; i++) {
+            if (overlay(&layered, o->overlays[i]) != 0) {
+                return -1;
+            }
+        }
+        if (settings_merge(&layered, o->user, serr) != 0) {
+            fprintf(stderr, "fwsim: %s\n", serr);
+            return -1;
+        }
+        *o->user = layered;
         return 0;
     }
     if (o->user->n > 0u || o->broken->n > 0u) {
-        fprintf(stderr, "fwsim: --set, --overlay and --break go with --campaign-seed\n");
+        fprintf(stderr, "fwsim: --set and --break go with --campaign-seed\n");
         return -1;
     }
     if (optind < argc) {
@@ -360,9 +394,18 @@ int main(int argc, char **argv)
     }
     static fw_scenario_t sc;
     char err[CFG_ERR_LEN];
-    if (fw_scenario_load(o.scenario, (fw_real)o.period, &sc, err) != 0) {
+    if (fw_scenario_load_overlays(o.scenario, o.overlays, o.n_overlays, (fw_real)o.period, &sc, err) != 0) {
         fprintf(stderr, "fwsim: %s\n", err);
         return 2;
+    }
+    if (o.print_scenario) {
+        static char text[32768];
+        if (fw_scenario_write(&sc, text, sizeof text) != 0) {
+            fprintf(stderr, "fwsim: %s: the scenario does not fit in %zu bytes of text\n", o.scenario, sizeof text);
+            return 2;
+        }
+        fputs(text, stdout);
+        return 0;
     }
     if (o.ssm >= 0) {
         sc.ctrl.safety.sup.ssm = (safety_ssm_t)o.ssm; /* replaces the scenario's safety.ssm */
