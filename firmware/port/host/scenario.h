@@ -1,8 +1,8 @@
 /*
  * scenario.h - declarative scenario files (data/scenarios/s1.ini .. s5.ini), schema after
  * thesis §5.4.3: [scenario] [timing] [scene] [primary_task] [solver] [safety] [human] [sim].
- * Every key, its unit and its range is in the table of scenario.c and in
- * data/scenarios/README.md. Loading is strict: an unknown key, a typo, an out-of-range value
+ * Every key, its unit and its range is in the one table of scenario.c (`fwsim --scenario FILE
+ * --print-scenario` prints a scenario as it would run, overlays applied). Loading is strict: an unknown key, a typo, an out-of-range value
  * or a target outside the workspace is refused with file:line (or file: reason) and no run
  * starts. Keys the file does not set keep fw_ctrl_cfg_default(id, period).
  */
