@@ -8,9 +8,11 @@ to one tick is NOT flagged by the oracles: O3 then judges against that same one-
 (measured on seeds 100000..100499: no O3, O4 only after sensor faults, 36 episodes vs the
 thesis' 37). The dwell that matters is the cell's requirement: the point `dwell0` runs the
 firmware with a one-tick dwell while the cell asks for the scenario's 0.05 s (fwcampaign
---break, as the campaign's own zero-dwell test), on seeds 108..111 with the firmware's human
+--break, as the campaign's own zero-dwell test; the stop-go guard t_restart_s, a dwell as well, is
+broken to 0 with it), on seeds 102..110 with the firmware's human
 capsules at the person's physical radii (tests/campaign/tight_radii.ini): seed 110 (S3) has a
-release the dwell decides, and O3 flags it.
+release the dwell decides, and O3 flags it; seed 102 completes its task (with the stop-go guard
+seed 110 no longer does), so the points have a time to complete to be compared on.
 """
 from __future__ import annotations
 
@@ -31,7 +33,7 @@ TIGHT = str(REPO / "tests" / "campaign" / "tight_radii.ini")
 POINTS = [
     {"name": "thesis", "settings": {}},
     {"name": "dwell_long", "settings": {"t_release_s": "0.1"}},
-    {"name": "dwell0", "settings": {}, "breaks": ["t_release_s=0.0001"]},
+    {"name": "dwell0", "settings": {}, "breaks": ["t_release_s=0.0001", "t_restart_s=0"]},
 ]
 
 
@@ -41,7 +43,7 @@ def sweep(tmp_path_factory):
     d = tmp_path_factory.mktemp("cal")
     pts = d / "points.json"
     pts.write_text(json.dumps(POINTS))
-    rc = cal.main(["--points-json", str(pts), "--n", "4", "--seed-base", "108", "--overlay", TIGHT, "--workers", "2",
+    rc = cal.main(["--points-json", str(pts), "--n", "9", "--seed-base", "102", "--overlay", TIGHT, "--workers", "2",
                    "--chunk", "2", "--out", str(d / "out"), "--work", str(d / "work")])
     return rc, json.loads((d / "out" / "results.json").read_text()), d / "out"
 
@@ -59,13 +61,13 @@ def test_a_3_point_sweep_marks_the_zero_dwell_point_infeasible_and_never_recomme
     assert by["thesis"]["feasible"] and by["thesis"]["metrics"]["violations_judged"] == 0
     assert rc == 0 and sel["recommended"] in ("thesis", "dwell_long")
     # every point was judged on the same episodes: the same seeds, digests of their own
-    assert len({p["digest"] for p in res["points"]}) == 3 and res["meta"]["seeds"] == [108, 112]
+    assert len({p["digest"] for p in res["points"]}) == 3 and res["meta"]["seeds"] == [102, 111]
 
 
 def test_zero_dwell_setting_is_refused_by_the_firmware_and_infeasible(tmp_path):
     pts = [{"name": "thesis", "settings": {}}, {"name": "zero", "settings": {"t_release_s": "0"}}]
-    res = cal.evaluate(pts, range(110, 111), overlays=[TIGHT], workers=1, chunk=1, work=str(tmp_path),
-                       log=lambda *_: None)  # seed 110 completes its task: a time to complete
+    res = cal.evaluate(pts, range(102, 103), overlays=[TIGHT], workers=1, chunk=1, work=str(tmp_path),
+                       log=lambda *_: None)  # seed 102 completes its task (3.94 s): a time to complete
     by = {p["name"]: p for p in res["points"]}
     assert by["zero"]["refused"] and "invalid scenario" in by["zero"]["refused"]
     assert not by["zero"]["feasible"] and res["selection"]["recommended"] == "thesis"

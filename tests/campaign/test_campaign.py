@@ -85,7 +85,9 @@ BROKEN = [
     ("S_p ignored", [], ["--break", "sp_enabled=false"], "0:12", "O2"),
     ("no HOLD", ["--overlay", TIGHT], NO_HOLD, "0:12", "O2"),
     ("no HOLD, contact", ["--overlay", TIGHT], NO_HOLD, "1:2", "O1"),
-    ("zero dwell", ["--overlay", TIGHT], ["--break", "t_release_s=0.0001"], "108:112", "O3"),
+    # zero dwell: neither the release dwell nor the stop-go guard's (t_restart_s), which is a
+    # dwell too and alone holds seeds 108-111's repeated stops long enough
+    ("zero dwell", ["--overlay", TIGHT], ["--break", "t_release_s=0.0001", "--break", "t_restart_s=0"], "108:112", "O3"),
     ("joint caps off", [], ["--break", "campaign.joint_caps=off"], "0:4", "O5"),
     ("robot timeout off", [], ["--break", "campaign.robot_timeout=off"], "31:32", "O6"),
 ]
