@@ -23,6 +23,10 @@ $(VENV_STAMP): $(PY_REQUIREMENTS)
 	  { echo "python.mk: '$(PYTHON3) -m venv' failed: install the venv module (Debian: apt-get install python3-venv)"; \
 	    rm -rf $(VENV_DIR); exit 1; }
 	$(Q)$(VENV_PY) -m pip install --quiet --disable-pip-version-check -r $(PY_REQUIREMENTS)
+	@# comby (universalmutator's) pulls in PyPI's 'typing' 3.7 backport; meshcat starts its server
+	@# with PYTHONPATH = site-packages, where that typing.py shadows the standard library's and the
+	@# server dies on import (test_viz). Python 3 has typing: the backport goes.
+	$(Q)$(VENV_PY) -m pip uninstall --quiet --disable-pip-version-check -y typing 2>/dev/null || true
 	$(Q)touch $@
 
 .PHONY: venv
