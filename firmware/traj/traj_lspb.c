@@ -182,6 +182,14 @@ int32_t traj_lspb_next_accel(const traj_lspb_t *l)
     return sg->a0 + sg->da * (int32_t)seg_tick;
 }
 
+/* The rest length a HOLD keeps for its re-plan: after a landing (the stop that ends a time-scaled
+ * move) the exact rest (W - w) q_s [-], else 0 (the re-plan takes 1 - s). */
+static fw_real hold_rest_len(const traj_lspb_t *l)
+{
+    const int64_t rest = l->plan.W - l->w; /* [quanta] */
+    return l->landing ? ((fw_real)rest * l->plan.q_s) : FW_R(0.0);
+}
+
 /* One tick of the schedule: a_k from the current piece, u += a, w += u (exact integers). */
 static void advance(traj_lspb_t *l)
 {
@@ -201,8 +209,7 @@ static void advance(traj_lspb_t *l)
     if ((l->ticks_left == 0u) && (l->mode != TRAJ_MODE_SCALE)) { /* SCALE cruises on at a = 0 */
         if ((l->mode == TRAJ_MODE_BRAKE) && !(l->landing && (l->w == l->plan.W))) {
             l->mode = TRAJ_MODE_HOLD; /* u == 0 here by construction (traj_plan_brake) */
-            const int64_t rest = l->plan.W - l->w; /* [quanta] */
-            l->rest_len = l->landing ? ((fw_real)rest * l->plan.q_s) : FW_R(0.0);
+            l->rest_len = hold_rest_len(l);
         } else {
             l->mode = TRAJ_MODE_DONE; /* u == 0 and w == W: s lands on 1 */
         }
@@ -396,8 +403,7 @@ fw_status_t traj_lspb_halt(traj_lspb_t *lspb)
     }
     /* s stays where the last tick put it; the rest of the move is re-planned from (s, 0) on
      * release, exactly as after a pause's own stop (a landing keeps its exact rest length). */
-    const int64_t rest = l->plan.W - l->w; /* [quanta] */
-    l->rest_len = l->landing ? ((fw_real)rest * l->plan.q_s) : FW_R(0.0);
+    l->rest_len = hold_rest_len(l);
     l->landing = false;
     l->mode = TRAJ_MODE_HOLD;
     l->u = 0;
