@@ -17,8 +17,11 @@
  * the replayed tick's. Completeness: the verdicts' record_seq, the final RECORD_STATUS and the
  * event numbers say exactly how many events are missing.
  * Bus log: HUMAN_SKELETON, TASK_COMMAND, PANDA_STATUS fed in log order; a recorded output with
- * no replayed tick waiting is a tick fw_host ran without a status; PANDA_STATUS utime gaps and
- * statuses whose outputs were never recorded make the log incomplete.
+ * no replayed tick waiting is a tick fw_host ran without a status. lcm-logger drops datagrams on
+ * a loaded machine, so the log is first scanned for utime gaps in its periodic channels
+ * (replay_bus_scan.h, the rule of report/completeness.py): comparing stops at the earliest gap
+ * and the log is incomplete; events cut out of the file and statuses whose outputs were never
+ * recorded make it incomplete too.
  *
  * Exit status: 0 every tick identical (or --what-if done), 1 a divergence, 2 bad arguments or
  * scenario, 3 a corrupt or truncated log (with the event's file offset), 4 an incomplete log
@@ -39,6 +42,7 @@
 #include "hrc_lcmt_input_verdict.h"
 #include "hrc_lcmt_record_status.h"
 #include "hrc_lcmt_run_manifest.h"
+#include "replay_bus_scan.h"
 #include "replay_check.h"
 #include "replay_fields.h"
 #include "replay_match.h"
@@ -65,7 +69,6 @@ typedef struct {
     int64_t gap_a, gap_b;  /* utime range of the first gap [us] */
     int gap_b_pending;     /* gap_b is the next controller time seen */
     int range_known;       /* gap_a/gap_b come from the recorder's own account */
-    int jumped;            /* event numbers jumped since the last status (bus log) */
     int64_t jump_total;    /* event numbers skipped in all (record: only a fallback count) */
     int gaps;
     int64_t recorder_dropped; /* of which the recorder said it dropped (RECORD_STATUS gaps) */
@@ -76,7 +79,7 @@ typedef struct {
     int verdict_pending;   /* an input was fed; its verdict event comes next */
     int broken;            /* after a gap: no more comparisons (the state cannot match) */
     /* bus mode */
-    int64_t last_status_utime;
+    replay_bus_scan_t scan; /* the log's utime gaps, known before the first tick is compared */
 } replay_t;
 
 static void usage(FILE *f)
@@ -403,6 +406,17 @@ static void record_status(replay_t *r, const lcm_eventlog_event_t *ev)
     }
 }
 
+/* Bus log: a tick at or after the earliest utime gap cannot be replayed (its status, or the
+ * outputs it is compared with, may be the ones lcm-logger dropped); comparing stops there and
+ * the gap makes the log incomplete (check_end). */
+static int past_bus_gap(replay_t *r, int64_t tick_utime)
+{
+    if (!r->record && tick_utime > r->scan.first_a) {
+        r->broken = 1;
+    }
+    return r->broken;
+}
+
 /* One input of the record (or of a bus log): feed it to the port. */
 static void feed_input(replay_t *r, const lcm_eventlog_event_t *ev, int64_t off)
 {
@@ -419,18 +433,10 @@ static void feed_input(replay_t *r, const lcm_eventlog_event_t *ev, int64_t off)
     if (strcmp(ch, HRC_CHANNEL_PANDA_STATUS) == 0) {
         static fwh_out_t tmp;
         if (fwh_on_status(&r->h, d, n, &tmp) == FWH_REASON_ACCEPTED) {
-            if (!r->record && r->last_status_utime >= 0 && r->h.last_utime - r->last_status_utime > r->dt_us * 3 / 2) {
-                /* bus log: statuses missing from the recording (every tick has one); not counted
-                 * again when the event numbers already said events were cut out here */
-                const int64_t lost = (r->h.last_utime - r->last_status_utime) / r->dt_us - 1;
-                note_gap(r, r->jumped ? 0 : lost, r->last_status_utime, r->h.last_utime);
-                r->broken = 1;
-                saw_utime(r, r->h.last_utime);
+            saw_utime(r, r->h.last_utime);
+            if (past_bus_gap(r, r->h.last_utime)) {
                 return;
             }
-            r->jumped = 0;
-            r->last_status_utime = r->h.last_utime;
-            saw_utime(r, r->h.last_utime);
             replay_tick_t *t = replay_match_push(&r->m, off, HRC_CHANNEL_PANDA_STATUS);
             t->out = tmp;
             emit_tick(r, t, ev->timestamp);
@@ -454,6 +460,9 @@ static void feed_output(replay_t *r, int kind, const lcm_eventlog_event_t *ev, i
         return;
     }
     if (t == NULL) { /* bus log: fw_host ticked without a status here (its status timeout) */
+        if (past_bus_gap(r, r->h.now_us + r->dt_us)) {
+            return;
+        }
         t = replay_match_push(&r->m, -1, "");
         fwh_tick_without_status(&r->h, r->h.now_us + r->dt_us, &t->out);
         emit_tick(r, t, ev->timestamp);
@@ -489,9 +498,18 @@ static void check_end(replay_t *r)
     if (r->record && r->missing == 0 && r->jump_total > 0) {
         note_gap(r, r->jump_total, r->gap_a, r->last_utime); /* only writer events were cut */
     }
-    if (!r->record && r->m.unanswered + (long)r->m.len > 1) {
-        /* bus log: statuses whose outputs never reached the recording (the last may be cut) */
-        note_gap(r, r->m.unanswered + (long)r->m.len - 1, r->last_utime, r->last_utime);
+    if (!r->record) {
+        /* bus log: the utime gaps (the scan) or, if more, the events cut out of the file; failing
+         * both, statuses whose outputs never reached the recording (the last may be cut) */
+        const int64_t unanswered = r->m.unanswered + (long)r->m.len - 1;
+        if (r->scan.missing > 0 && r->scan.missing >= r->jump_total) {
+            note_gap(r, r->scan.missing, r->scan.first_a, r->scan.first_b);
+            r->gaps = r->scan.gaps;
+        } else if (r->jump_total > 0) {
+            note_gap(r, r->jump_total, r->gap_a, r->gap_b_pending ? r->last_utime : r->gap_b);
+        } else if (unanswered > 0) {
+            note_gap(r, unanswered, r->last_utime, r->last_utime);
+        }
     }
 }
 
@@ -555,8 +573,12 @@ int main(int argc, char **argv)
         fprintf(stderr, "replay: error: cannot open %s\n", r.o.log_path);
         return EXIT_USAGE;
     }
-    r.last_status_utime = -1;
     if (configure(&r) != 0) {
+        return EXIT_USAGE;
+    }
+    r.scan.first_a = INT64_MAX;
+    if (!r.record && replay_bus_scan(r.o.log_path, &r.scan) != 0) {
+        fprintf(stderr, "replay: error: cannot read %s\n", r.o.log_path);
         return EXIT_USAGE;
     }
     lcm_eventlog_t *log = lcm_eventlog_create(r.o.log_path, "r");
@@ -581,17 +603,13 @@ int main(int argc, char **argv)
             break;
         }
         if (rd.jump > 0) { /* whole events cut out of the file */
-            if (r.record) {
-                /* counted exactly by the next verdict's record_seq (or the final status) */
-                r.broken = 1;
-                r.jump_total += rd.jump;
-                if (r.gaps == 0 && !r.gap_b_pending) {
-                    r.gap_a = r.last_utime;
-                    r.gap_b_pending = 1;
-                }
-            } else {
-                note_gap(&r, rd.jump, r.last_utime, -1);
-                r.jumped = 1;
+            /* record: counted exactly by the next verdict's record_seq (or the final status);
+             * bus log: counted at the end, against the utime gaps (check_end) */
+            r.broken = 1;
+            r.jump_total += rd.jump;
+            if (r.gaps == 0 && !r.gap_b_pending) {
+                r.gap_a = r.last_utime;
+                r.gap_b_pending = 1;
             }
         }
         dispatch(&r, ev, off);

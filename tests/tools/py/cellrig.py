@@ -118,7 +118,11 @@ def status(k, q, robot_clock_offset_us=0, control_mode=1):
 
 class Rig:
     """fw_host (S4) plus a fake robot that answers in lockstep. key: path of the key file, or
-    None for --insecure-no-auth. record: path of the flight record, or None."""
+    None for --insecure-no-auth. record: path of the flight record, or None.
+
+    The robot is this Python process: a scheduler or GC pause of tens of ms on a busy machine is
+    not a lost robot, so fw_host's status timeout is 5 s (its own ticks would add ticks the test
+    did not send and, over a few pauses, end in the robot-timeout FAULT)."""
 
     def __init__(self, tmp, key=None, extra=(), scenario="data/scenarios/s4.ini", record=None):
         self.u = url()
@@ -132,7 +136,7 @@ class Rig:
         if record:
             args += ["--record", record]
         self.p = subprocess.Popen([os.path.join(BUILD, "bin", "fw_host"), "--scenario", scenario, "--lcm-url", self.u,
-                                   "--status-timeout", "0.05", *args, *extra], cwd=ROOT, stderr=self.err)
+                                   "--status-timeout", "5", *args, *extra], cwd=ROOT, stderr=self.err)
         time.sleep(0.4)
         self.q = list(Q0)
         self.k = 0

@@ -228,3 +228,34 @@ def test_bad_arguments_exit_2_with_one_line_and_help_exits_0():
     assert rc == 0 and "--what-if" in out
     r = subprocess.run([replay_bin(), "--log", "/nonexistent.lcmlog"], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and r.stderr.startswith("replay: error:")
+
+
+@pytest.mark.parametrize("channel,n", [("PANDA_STATUS", 1), ("PANDA_COMMAND", 1), ("PANDA_STATUS", 5)])
+def test_a_datagram_the_bus_logger_dropped_is_incomplete_never_a_divergence(run_dir, tmp_path, channel, n):
+    """lcm-logger drops datagrams on a loaded machine and numbers what it wrote without a hole: a
+    bus log that lacks a status (the tick around it then looks like fw_host's own tick) or a
+    command is incomplete, counted, and nothing near the gap is reported as a divergence."""
+    import lcm
+    _, path, _, _ = run_dir
+    full = str(tmp_path / "bus_full.lcmlog")  # a complete bus-style log: the what-if on the run's own scenario
+    rc, out = run_replay(path, "--scenario", SCEN, "--what-if", "--out", full, "--quiet")
+    assert rc == 0, out
+    key = os.path.join(os.path.dirname(path), "cell.key")
+    rc, out = run_replay("--log", full, "--scenario", SCEN, "--key", key, "--quiet")
+    assert rc == 0 and out.startswith("identical:"), out
+    dropped = str(tmp_path / "bus_dropped.lcmlog")
+    src, dst = lcm.EventLog(full, "r"), lcm.EventLog(dropped, "w", overwrite=True)
+    k = cut = 0
+    for ev in src:
+        if ev.channel == channel:
+            k += 1
+            if 1200 <= k < 1200 + n:  # mid-run, in S4's motion
+                cut += 1
+                continue
+        dst.write_event(ev.timestamp, ev.channel, ev.data)  # renumbered, as lcm-logger numbers
+    dst.close()
+    assert cut == n
+    rc, out = run_replay("--log", dropped, "--scenario", SCEN, "--key", key, "--quiet")
+    assert rc == 4, out
+    assert out.startswith(f"log incomplete: {n} events missing between utime"), out
+    assert completeness.check_bus(dropped).lost == n
