@@ -83,6 +83,9 @@ def test_truth_broad_phase_equals_brute_force():
 NO_HOLD = ["--break", "r_stop_m=0.01", "--break", "sp_enabled=false"]
 BROKEN = [
     ("S_p ignored", [], ["--break", "sp_enabled=false"], "0:12", "O2"),
+    # a weak brake: the HOLD's path deceleration 0.1 m/s^2 instead of 1.2; O2's rest deadline
+    # T_r + T_s0 + v_max / a_stop uses the reference a_stop
+    ("weak brake", [], ["--break", "lspb_a_max_mps2=0.1"], "14:15", "O2"),
     ("no HOLD", ["--overlay", TIGHT], NO_HOLD, "0:12", "O2"),
     ("no HOLD, contact", ["--overlay", TIGHT], NO_HOLD, "1:2", "O1"),
     # zero dwell: neither the release dwell nor the stop-go guard's (t_restart_s), which is a
@@ -102,6 +105,16 @@ def test_broken_configuration_is_caught(name, reference, brk, seeds, oracle):
     assert caught, f"{name}: {oracle} never fired"
     v = [x for x in caught[0]["first_violations"] if x["oracle"] == oracle][0]
     assert v["reason"] and v["tick"] >= 0
+
+
+def test_a_closest_pair_that_switches_links_is_not_a_speed_up():
+    """Seed 337 (S4): in HOLD every robot point slows down, but at tick 139 the closest pair
+    moves from link 6 to link 7, whose point approaches the person at 0.116 m/s against link 6's
+    0.102: O2 judged on the witness's v_r called that a speed-up; judged on the robot's
+    fastest point it is the braking it is."""
+    (e,) = episodes("--seeds", "337:338")
+    assert e["violations"]["O2"] == 0, e["first_violations"]
+    assert e["stops"] >= 1 and e["d_true_min_m"] < 0.2  # the episode still has its close approach
 
 
 def test_runner_digest_independent_of_chunking():

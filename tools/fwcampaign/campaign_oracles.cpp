@@ -16,7 +16,7 @@ constexpr double kMoving = 0.01;    // [m/s] "moves" (O1, O2)
 constexpr double kTcpRest = 1e-3;   // [m/s] TCP at rest (O3, O4): above the null-space leak of a RESHAPE hold (~1e-3)
 constexpr double kTcpMove = 0.02;   // [m/s] TCP moving again (O3): above the return to the frozen reference after FAULT -> HOLD (~0.013)
 constexpr double kTcpStopFrom = 0.02; // [m/s] a stop is counted from above this (O4)
-constexpr double kRiseTol = 0.01;   // [m/s] O2: allowed rise of v_r over its lowest value
+constexpr double kRiseTol = 0.01;   // [m/s] O2: allowed rise of the fastest point's speed over its lowest value
 constexpr double kJointRest = 1e-6; // [rad/s] O6: joint at rest
 constexpr uint32_t kMetricEvery = 10u; // [ticks] exact clearance for the recorded minimum
 char buf[512];
@@ -203,6 +203,10 @@ void Oracles::feed(const campaign_tick_t &tk)
 
 void Oracles::o2(const campaign_tick_t &tk, const Clearance &c, double v_r, double v_max)
 {
+    // Entry is judged on v_r (S_p is a function of the speed toward the person); deceleration on
+    // v_max, the fastest robot point's speed: the closest pair can switch links from one tick to
+    // the next (seed 337: link 6 -> 7 at tick 139 while every point slowed down), and the new
+    // witness's speed toward the person is not an acceleration of the robot.
     const double S_p = sp(v_r);
     const bool below = c.exact && c.d < S_p;
     const bool moving = v_max > kMoving;
@@ -213,22 +217,26 @@ void Oracles::o2(const campaign_tick_t &tk, const Clearance &c, double v_r, doub
             o2_k0_ = tk.k;
             o2_t0_ = tk.t;
             o2_v0_ = v_r;
+            o2_vmax0_ = v_max;
             o2_c0_ = c.d;
             o2_sp0_ = S_p;
             o2_deadline_ = tk.k + static_cast<uint32_t>(std::ceil(p_.T_r / p_.dt - 1e-9));
+            // at rest within T_r + T_s(v) of the entry, v the fastest point's speed (>= v_r)
+            o2_rest_deadline_ = tk.k + static_cast<uint32_t>(std::ceil(
+                                           (p_.T_r + p_.T_s0 + v_max / p_.a_stop) / p_.dt - 1e-9));
         }
         break;
     case 1:
         if (!below || !moving) {
             o2_state_ = 0;
-        } else if (v_r < o2_v0_ || v_r <= kMoving) {
+        } else if (v_max < o2_vmax0_) {
             o2_state_ = 2;
-            o2_vmin_ = v_r;
+            o2_vmin_ = v_max;
         } else if (tk.k > o2_deadline_) {
             std::snprintf(buf, sizeof buf,
                           "true clearance %.4f m < S_p %.4f m at t=%.4f s with v_r %.3f m/s: no deceleration within "
-                          "T_r = %.3f s (v_r now %.3f m/s)",
-                          o2_c0_, o2_sp0_, o2_t0_, o2_v0_, p_.T_r, v_r);
+                          "T_r = %.3f s (fastest point %.3f m/s, was %.3f)",
+                          o2_c0_, o2_sp0_, o2_t0_, o2_v0_, p_.T_r, v_max, o2_vmax0_);
             violation(2, tk.k, tk.t, buf);
             o2_state_ = 0;
         }
@@ -236,14 +244,21 @@ void Oracles::o2(const campaign_tick_t &tk, const Clearance &c, double v_r, doub
     default:
         if (!below || !moving) {
             o2_state_ = 0;
-        } else if (v_r > o2_vmin_ + kRiseTol) {
+        } else if (v_max > o2_vmin_ + kRiseTol) {
             std::snprintf(buf, sizeof buf,
-                          "speed toward the person rose from %.3f to %.3f m/s below S_p (clearance %.4f < %.4f m)",
-                          o2_vmin_, v_r, c.d, S_p);
+                          "the robot sped up again below S_p: fastest point %.3f -> %.3f m/s (clearance %.4f < %.4f m)",
+                          o2_vmin_, v_max, c.d, S_p);
+            violation(2, tk.k, tk.t, buf);
+            o2_state_ = 0;
+        } else if (tk.k > o2_rest_deadline_) {
+            std::snprintf(buf, sizeof buf,
+                          "not at rest within T_r + T_s = %.3f s of t=%.4f s (clearance %.4f < S_p %.4f m; fastest "
+                          "point still %.3f m/s)",
+                          static_cast<double>(o2_rest_deadline_ - o2_k0_) * p_.dt, o2_t0_, c.d, S_p, v_max);
             violation(2, tk.k, tk.t, buf);
             o2_state_ = 0;
         } else {
-            o2_vmin_ = std::min(o2_vmin_, v_r);
+            o2_vmin_ = std::min(o2_vmin_, v_max);
         }
         break;
     }

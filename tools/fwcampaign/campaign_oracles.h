@@ -9,9 +9,12 @@
 //   O2 stop in time: S_p = v_h (T_r + T_s) + v_r T_r + S_s + C + Z_d + Z_r (ISO/TS 15066
 //      clause 5.5.4, docs/DESIGN.md §8), v_h = 1.6 m/s, T_s = T_s0 + v_r / a_stop, S_s = v_r^2 / (2 a_stop),
 //      v_r the true witness's speed toward the person. Once the clearance is below S_p with the
-//      robot approaching (v_r > 0.01 m/s), v_r must drop below its value at that tick within
-//      ceil(T_r / dt) ticks (or the robot rest, or the clearance return above S_p), and from
-//      then on not rise more than 0.01 m/s above its lowest value until rest or clearance >= S_p.
+//      robot approaching (v_r > 0.01 m/s), the robot's speed v_max (its fastest point) must drop
+//      below its value at that tick within ceil(T_r / dt) ticks, from then on not rise more than
+//      0.01 m/s above its lowest value, and reach rest (<= 0.01 m/s) within T_r + T_s0 +
+//      v_max / a_stop of the entry, unless the clearance returns above S_p first. (Judged on
+//      v_max, not v_r: the closest pair switches links, and the new witness's v_r is no
+//      acceleration.)
 //   O3 release only after dwell (S1-S4): when the TCP moves again (> 0.02 m/s) after resting
 //      (< 1e-3 m/s; the start of the episode counts as a rest), every clean frame the firmware
 //      received in the T_release before, and the one in force at its start, had a true
@@ -106,8 +109,8 @@ private:
     bool have_p_prev_ = false;
     // O2
     int o2_state_ = 0; // 0 idle, 1 watch, 2 decelerating
-    uint32_t o2_k0_ = 0, o2_deadline_ = 0;
-    double o2_v0_ = 0.0, o2_vmin_ = 0.0, o2_t0_ = 0.0;
+    uint32_t o2_k0_ = 0, o2_deadline_ = 0, o2_rest_deadline_ = 0;
+    double o2_v0_ = 0.0, o2_vmax0_ = 0.0, o2_vmin_ = 0.0, o2_t0_ = 0.0;
     double o2_c0_ = 0.0, o2_sp0_ = 0.0;
     // O3 / O4
     bool tcp_moving_ = false, tcp_rest_ = true;
