@@ -49,6 +49,11 @@ extern "C" {
 #define SAFETY_T_RESTART_DEFAULT_S FW_R(1.0)
 /* Distance reported when there is nothing to measure against (no person in the cell) [m]. */
 #define SAFETY_D_FAR FW_R(100.0)
+/* Contact band [m]: as the conditioned clearance d_cond falls from this to 0 (the firmware's
+ * conservative volumes touch, so the person may be touching the arm), the posture gain, and
+ * with it the repulsion it scales, fades to 0 by a smoothstep: inside the envelope the arm
+ * stands still, null space included (docs/DESIGN.md §8.6; campaign seed 1351). */
+#define SAFETY_CONTACT_FADE FW_R(0.02)
 /* Claims about the default proxy table, checked by tests/safety/test_proxies.c: every point of
  * the kinematic skeleton (L1..L7 origins, flange) lies at least SKELETON_DEPTH inside a proxy,
  * and every point of the panda_geometry envelope at least ENVELOPE_MARGIN inside a proxy of

@@ -164,6 +164,21 @@ static void dist_unknown(safety_dist_out_t *d)
 
 /* The global separation below which some human volume is inside its own caution radius
  * (SSM CONTINUOUS, safety_in_t.r_caution_vol): max_v (r_v - (d_v - d_min)), >= 0. */
+/* 1 at d >= SAFETY_CONTACT_FADE, smoothstep(d / SAFETY_CONTACT_FADE) below, 0 at d <= 0 and
+ * for a non-finite d (every comparison with NaN is false). */
+static fw_real contact_fade(fw_real d)
+{
+    fw_real f = FW_R(0.0);
+    if (d >= SAFETY_CONTACT_FADE) {
+        f = FW_R(1.0);
+    } else if (d > FW_R(0.0)) {
+        f = fw_smoothstep(d / SAFETY_CONTACT_FADE);
+    } else {
+        f = FW_R(0.0);
+    }
+    return f;
+}
+
 static fw_real caution_radius(const safety_in_t *in, const safety_dist_out_t *d)
 {
     fw_real r = FW_R(0.0);
@@ -215,6 +230,10 @@ fw_status_t safety_step(safety_t *s, const safety_cfg_t *cfg, const safety_in_t 
     sup_in.ack = in->ack;
     out->data_cause = cause;
     (void)safety_sup_step(&s->sup_cfg, &s->sup, &sup_in, &s->sup, &out->sup);
+    /* contact band: no null-space motion where the envelopes touch. The campaign's seed 1351
+     * (S2, RESHAPE hold) had the repulsion move the arm at 0.011 m/s while a person walked into
+     * the hand; the fade keeps the null-space velocity from stepping (SAFETY_CONTACT_FADE). */
+    out->sup.posture_gain *= contact_fade(out->d_cond);
     /* repulsion: only from clean data, scaled by the supervisor's posture gain */
     const fw_status_t rst = usable ? safety_rep_step(&s->rep, &cfg->rep, &s->frames, &cfg->T_W_B,
                                                      &out->dist, out->sup.posture_gain,

@@ -342,10 +342,53 @@ static void test_an_inconsistent_configuration_is_refused_and_never_moves(void *
     }
 }
 
+
+/* verifies: REQ-SUP-012 */
+static void test_inside_the_envelope_the_arm_stands_still_null_space_included(void **state)
+{
+    /* RESHAPE hold: posture and repulsion move the arm in the null space while the person is
+     * near, and fade out over SAFETY_CONTACT_FADE as d_cond goes to 0 (campaign seed 1351) */
+    (void)state;
+    chain_t c;
+    chain_init(&c);
+    c.cfg.sup.hold_policy = SAFETY_HOLD_RESHAPE;
+    assert_int_equal(safety_init(&c.s, &c.cfg), FW_OK);
+    until_track(&c);
+    bool reshaped = false, faded = false;
+    int inside = 0;
+    for (int i = 0; i < 20000 && inside < 300; i++) {
+        c.py += FW_R(0.0003); /* 0.3 m/s toward the robot, into it */
+        step(&c, true);
+        const double d = (double)c.out.d_cond, g = (double)c.out.sup.posture_gain;
+        fw_real bias = FW_R(0.0);
+        for (uint32_t j = 0; j < PANDA_NUM_JOINTS; j++) {
+            bias = fw_max(bias, fw_fabs(c.out.rep.dq_bias[j]));
+        }
+        if (c.out.sup.mode != SAFETY_MODE_HOLD) {
+            continue;
+        }
+        if (d >= (double)SAFETY_CONTACT_FADE) {
+            assert_close(g, (double)c.cfg.sup.gain_hold, 1e-12);
+            reshaped = reshaped || (bias > FW_R(1e-3)); /* the null space does move out here */
+        } else if (d > 0.0) {
+            assert_true(g > 0.0 && g < (double)c.cfg.sup.gain_hold);
+            faded = true;
+        } else {
+            assert_true(g == 0.0);
+            inside++;
+            if (inside > 200) { /* the bias' slew limit has long brought it to rest */
+                assert_true(bias == FW_R(0.0));
+            }
+        }
+    }
+    assert_true(reshaped && faded && inside == 300);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_person_walking_up_stops_the_robot_on_the_first_sample_at_r_stop),
+        cmocka_unit_test(test_inside_the_envelope_the_arm_stands_still_null_space_included),
         cmocka_unit_test(test_every_bad_input_ends_in_fault_with_its_cause_and_never_in_motion),
         cmocka_unit_test(test_two_consecutive_overruns_fault_and_one_does_not),
         cmocka_unit_test(test_a_silent_stream_faults_after_exactly_lat_thr),
