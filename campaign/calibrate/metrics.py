@@ -20,14 +20,17 @@ Definitions (every one computed here from the lines, nothing re-simulated):
   its 5th percentile (one bad episode does not hide the rest) [m].
 - chattering rate (thesis §8.2): the share of episodes with an O4 window (more than 2 TCP stops
   within 1 s).
-- false stops (thesis §8.2: a stop whose true clearance never fell below S_p): counted as the
-  stops that came to rest with the true clearance still >= S_p(0) = v_h (T_r + T_s0) + C + Z_d
-  + Z_r = 1.6 m/s x 0.12 s = 0.192 m (the oracles' v_h and the scenarios' T_r; S_p(v) >= S_p(0),
-  so a stop resting below S_p(0) certainly was not false: this is an upper bound on the false
-  stops, exact when the clearance only shrinks until rest), per approach. The arrival at the
-  goal is a TCP stop too: in a completed episode the last stop is the arrival and is not counted.
-- resume lag (thesis §8.2) needs the clearance and the motion tick by tick, which the episode
-  lines do not carry: it is reported as missing (None), not guessed.
+- false stops (thesis §8.2: a stop whose true clearance never fell below S_p): fwcampaign marks
+  each stop with whether the true clearance fell below S_p(v_r) (the oracles' formula, v_r the
+  true witness's speed toward the person) in the approach before it, or below S_p(0) in the
+  rest after it until the TCP moves again (checked every 10th tick at rest) ("stop_below_sp");
+  a stop without is false. The arrival at the goal is a TCP stop too: in a
+  completed episode the last stop is the arrival and is not counted. Episode lines from an older
+  fwcampaign without the marks fall back to the upper bound "rested with the true clearance
+  still >= S_p(0) = v_h (T_r + T_s0) + C + Z_d + Z_r = 0.192 m".
+- resume lag (thesis §8.2): per resume after a stop, from the true person's return above
+  r_release to the TCP leaving rest ("resume_lag_s", fwcampaign's Oracles::resume_lag); the
+  point's median and p95 over its judged episodes.
 """
 from __future__ import annotations
 
@@ -53,9 +56,15 @@ def _task(e: dict) -> bool:
 
 
 def false_stops(e: dict) -> int:
+    marks = e.get("stop_below_sp")
+    if marks is not None:
+        marks = list(marks)
+        if e.get("completed") and marks:
+            marks = marks[:-1]  # the arrival at the goal
+        return sum(1 for below in marks if not below)
     cs = list(e.get("clearance_at_stop_m") or [])
     if e.get("completed") and cs:
-        cs = cs[:-1]  # the arrival at the goal
+        cs = cs[:-1]
     return sum(1 for c in cs if c is not None and c >= SP_REST_M)
 
 
@@ -73,6 +82,7 @@ def point_metrics(episodes: list[dict], strict: bool = False) -> dict:
     d_in = [e["d_true_min_m"] for e in inside if e.get("d_true_min_m") is not None]
     o4_sensor = sum(e["violations"].get("O4", 0) for e in inside if e.get("o4_sensor_fault"))
     n_inside = sum(viol["inside"].values())
+    lags = [x for e in task for x in (e.get("resume_lag_s") or [])]
     return {
         "episodes": len(episodes), "errors": len(episodes) - len(ok), "inside": len(inside), "outside": len(outside),
         "violations": viol,
@@ -92,7 +102,8 @@ def point_metrics(episodes: list[dict], strict: bool = False) -> dict:
         "chattering_rate": (sum(1 for e in ok if e["violations"].get("O4", 0)) / len(ok)) if ok else None,
         "false_stops": sum(false_stops(e) for e in task),
         "false_stops_per_approach": (sum(false_stops(e) for e in with_app) / n_app) if n_app else None,
-        "resume_lag_s": None,
+        "resume_lag_median_s": quantile(lags, 0.5),
+        "resume_lag_p95_s": quantile(lags, 0.95),
         "cpu_s": sum(e.get("cpu_s", 0.0) for e in episodes),
     }
 

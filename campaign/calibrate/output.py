@@ -45,8 +45,8 @@ def _settings_text(p: dict) -> str:
 
 
 ROW_HEAD = ("| point | feasible | violations judged (O4 sensor) | completion | t median [s] | t p95 [s] | "
-            "overhead median [s] | stops/approach | false stops/approach | HOLD mean [s] | d_min [m] | d_min p5 [m] | "
-            "chatter |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+            "overhead median [s] | stops/approach | false stops/approach | resume lag median / p95 [s] | HOLD mean [s] | "
+            "d_min [m] | d_min p5 [m] | chatter |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 
 
 def _row(p: dict) -> str:
@@ -54,6 +54,7 @@ def _row(p: dict) -> str:
     return (f"| {p['name']} | {'yes' if p['feasible'] else 'no'} | {m['violations_judged']} ({m['o4_sensor_inside']}) | "
             f"{_f(m['completion_rate'], pct=True)} | {_f(m['t_complete_median_s'])} | {_f(m['t_complete_p95_s'])} | "
             f"{_f(o.get('overhead_median_s'))} | {_f(m['stops_per_approach'])} | {_f(m['false_stops_per_approach'])} | "
+            f"{_f(m.get('resume_lag_median_s'))} / {_f(m.get('resume_lag_p95_s'))} | "
             f"{_f(m['time_in_hold_mean_s'])} | {_f(m['d_true_min_m'], 4)} | {_f(m['d_true_min_p5_m'], 4)} | "
             f"{_f(m['chattering_rate'], pct=True)} |")
 
@@ -123,8 +124,8 @@ def write_markdown(path: Path, res: dict) -> None:
           *(f"| {p['name']} | " + " | ".join(f"{p['metrics']['violations']['inside'][o]} / "
                                               f"{p['metrics']['violations']['outside'][o]}" for o in ORACLES) + " |"
             for p in pts), "",
-          "Definitions: campaign/calibrate/metrics.py. Resume lag (thesis §8.2) is not in the episode lines and "
-          "is not reported. False stops are an upper bound (stops resting at a true clearance >= S_p(0) = 0.192 m). "
+          "Definitions: campaign/calibrate/metrics.py. A false stop is one before which the true clearance never fell "
+          "below S_p(v_r); resume lag runs from the true person's return above r_release to the TCP leaving rest. "
           "d_min below 0 with O1 = 0: the person reached into a robot at rest (O1 judges contact in motion only).",
           "", "Plots: " + ", ".join(f"`{x}`" for x in res.get("plots", [])) + "."]
     path.write_text("\n".join(L) + "\n")

@@ -87,7 +87,10 @@ BROKEN = [
     # T_r + T_s0 + v_max / a_stop uses the reference a_stop
     ("weak brake", [], ["--break", "lspb_a_max_mps2=0.1"], "14:15", "O2"),
     ("no HOLD", ["--overlay", TIGHT], NO_HOLD, "0:12", "O2"),
-    ("no HOLD, contact", ["--overlay", TIGHT], NO_HOLD, "1:2", "O1"),
+    # contact in motion needs the continuous SSM off too (it slows the arm to a crawl near the
+    # person); since the contact band (REQ-SUP-012) a HOLD no longer moves the null space into a
+    # person, which is how seed 1 made contact before
+    ("no HOLD, contact", ["--overlay", TIGHT], NO_HOLD + ["--break", "ssm=stop_only"], "13:14", "O1"),
     # zero dwell: neither the release dwell nor the stop-go guard's (t_restart_s), which is a
     # dwell too and alone holds seeds 108-111's repeated stops long enough
     ("zero dwell", ["--overlay", TIGHT], ["--break", "t_release_s=0.0001", "--break", "t_restart_s=0"], "108:112", "O3"),
@@ -115,6 +118,23 @@ def test_a_closest_pair_that_switches_links_is_not_a_speed_up():
     (e,) = episodes("--seeds", "337:338")
     assert e["violations"]["O2"] == 0, e["first_violations"]
     assert e["stops"] >= 1 and e["d_true_min_m"] < 0.2  # the episode still has its close approach
+
+
+def test_every_stop_is_judged_needed_or_false_and_resume_lag_follows_the_dwell():
+    """stop_below_sp has one mark per stop; resume lag (true clearance back above r_release to
+    the TCP leaving rest) is positive and grows with T_release (0.05 -> 0.5 s on the same
+    episodes), so it measures the dwell and not a constant."""
+    import statistics
+    short = episodes("--seeds", "0:60", "--set", "t_release_s=0.05")
+    long_ = episodes("--seeds", "0:60", "--set", "t_release_s=0.5")
+    for e in short + long_:
+        assert len(e["stop_below_sp"]) == e["stops"], e["seed"]
+    lag_s = [x for e in short for x in e["resume_lag_s"]]
+    lag_l = [x for e in long_ for x in e["resume_lag_s"]]
+    assert lag_s and lag_l and min(lag_s + lag_l) > 0.0
+    assert statistics.median(lag_l) > statistics.median(lag_s) + 0.4
+    marks = [b for e in short for b in e["stop_below_sp"]]
+    assert any(marks) and not all(marks)  # both kinds occur: the mark is not a constant
 
 
 def test_runner_digest_independent_of_chunking():

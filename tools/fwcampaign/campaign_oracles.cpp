@@ -132,6 +132,12 @@ void Oracles::feed(const campaign_tick_t &tk)
         violation(1, tk.k, tk.t, buf);
     }
     o2(tk, c, v_r, v_max);
+    // a stop is needed (not false) if the true clearance falls below S_p during the approach
+    // before it (o2) or the rest after it, where S_p = S_p(0) and the clearance is exact on
+    // every kMetricEvery-th tick
+    if (tcp_rest_ && !r_.stop_below_sp.empty() && c.exact && c.d < sp(0.0)) {
+        r_.stop_below_sp.back() = true;
+    }
     const double v_tcp = truth_->tcp_speed(dt);
     last_c_ = c.d;
     last_vtcp_ = v_tcp;
@@ -210,6 +216,7 @@ void Oracles::o2(const campaign_tick_t &tk, const Clearance &c, double v_r, doub
     const double S_p = sp(v_r);
     const bool below = c.exact && c.d < S_p;
     const bool moving = v_max > kMoving;
+    below_sp_seen_ = below_sp_seen_ || below;
     switch (o2_state_) {
     case 0:
         if (below && moving && v_r > kMoving) {
@@ -278,6 +285,45 @@ double Oracles::clearance_at(double t_capture, uint32_t k_robot)
     return probe.clearance(p_.r_release + 0.01).d;
 }
 
+void Oracles::resume_lag(double t_motion)
+{
+    // Resume lag (thesis §8.2): from the true person's return above r_release to the TCP
+    // leaving rest at t_motion, for a rest that a stop began. The person at time t against the
+    // robot where it rested last (a RESHAPE hold moves the arm a little in the null space); the
+    // crossing found by 10 ms steps back from the end of the rest, then bisection to 0.1 ms. A
+    // rest the person never came within r_release of has no lag; a resume while the person is
+    // inside r_release is O3's to judge.
+    if (stop_times_.empty()) {
+        return;
+    }
+    const double t0 = stop_times_.back();
+    const double t1 = t_motion - p_.dt;
+    auto clear = [&](double t) { return clearance_at(t, k_rest_) >= p_.r_release; };
+    if (!clear(t1)) {
+        return;
+    }
+    double hi = t1, lo = t1 - 0.01;
+    while (lo > t0 && clear(lo)) {
+        hi = lo;
+        lo -= 0.01;
+    }
+    if (lo <= t0) {
+        lo = t0;
+        if (clear(lo)) {
+            return;
+        }
+    }
+    while (hi - lo > 1e-4) {
+        const double mid = 0.5 * (lo + hi);
+        if (clear(mid)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    r_.resume_lag.push_back(t_motion - hi);
+}
+
 void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
 {
     // O4 stop events and the recorded stops
@@ -294,6 +340,7 @@ void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
         r_.time_to_stop.push_back(tk.t - t_decel_start_);
         const double c = truth_->clearance(1e9).d;
         r_.clearance_at_stop.push_back(c);
+        r_.stop_below_sp.push_back(below_sp_seen_);
         stop_times_.push_back(tk.t);
         // the sensor's own state before the stop: within the last 0.3 s the newest clean
         // frame was older than LAT_THR, or a frame came flagged invalid or with a NaN joint (a
@@ -328,6 +375,8 @@ void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
         return;
     }
     tcp_rest_ = false;
+    below_sp_seen_ = false;
+    resume_lag(t_rest_ + p_.dt);
     const double t_dwell = std::ceil(p_.T_release / p_.dt - 1e-6) * p_.dt;
     const double t_start = t_rest_ - t_dwell + p_.dt;
     const double t_end = t_rest_;

@@ -71,6 +71,11 @@ struct EpisodeResult {
     bool chatter_sensor_fault = false;     // an O4 window held such a stop
     std::vector<double> clearance_at_stop; // [m] true clearance when each stop came to rest
     std::vector<double> time_to_stop;      // [s] each stop: from the TCP speed's last rise to rest
+    std::vector<bool> stop_below_sp;       // each stop: the true clearance fell below S_p(v_r) in the approach
+                                           // before it or below S_p(0) in the rest after it, checked every
+                                           // 10th tick at rest (false: a false stop, thesis §8.2)
+    std::vector<double> resume_lag;        // [s] each resume after a stop: from the true clearance's return
+                                           // above r_release to the TCP leaving rest (thesis §8.2)
     double fault_ticks_to_decel = -1.0;    // [ticks] onset -> first decelerating command (-1: n/a)
     double fault_ticks_to_rest = -1.0;     // [ticks] onset -> rest (-1: n/a or never)
     double drift_p_max = 0.0;              // [m] S5
@@ -96,6 +101,7 @@ private:
     void o3(const campaign_tick_t &tk, double v_tcp);
     void o6(const campaign_tick_t &tk);
     double clearance_at(double t_capture, uint32_t k_robot);
+    void resume_lag(double t_motion);
 
     Truth *truth_;
     OracleParams p_;
@@ -112,6 +118,7 @@ private:
     uint32_t o2_k0_ = 0, o2_deadline_ = 0, o2_rest_deadline_ = 0;
     double o2_v0_ = 0.0, o2_vmax0_ = 0.0, o2_vmin_ = 0.0, o2_t0_ = 0.0;
     double o2_c0_ = 0.0, o2_sp0_ = 0.0;
+    bool below_sp_seen_ = false; // below S_p since the last stop (false stops)
     // O3 / O4
     bool tcp_moving_ = false, tcp_rest_ = true;
     double t_rest_ = 0.0; // [s] last tick the TCP rested

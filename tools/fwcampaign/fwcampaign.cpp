@@ -108,6 +108,15 @@ std::string num_list(const std::vector<double> &v)
     return o + "]";
 }
 
+std::string bool_list(const std::vector<bool> &v)
+{
+    std::string o = "[";
+    for (size_t i = 0; i < v.size(); i++) {
+        o += std::string(i ? "," : "") + (v[i] ? "true" : "false");
+    }
+    return o + "]";
+}
+
 Eigen::Isometry3d to_iso(const fw_tf_t &T)
 {
     Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
@@ -407,6 +416,7 @@ int main(int argc, char **argv)
                 ",\"stops_per_approach\":" + num(static_cast<double>(r.stops) / ep_run.n_approaches) +
                 ",\"time_in_hold_s\":" + num(t_hold) + ",\"d_true_min_m\":" + num(r.d_true_min) +
                 ",\"clearance_at_stop_m\":" + num_list(r.clearance_at_stop) + ",\"time_to_stop_s\":" + num_list(r.time_to_stop) +
+                ",\"stop_below_sp\":" + bool_list(r.stop_below_sp) + ",\"resume_lag_s\":" + num_list(r.resume_lag) +
                 ",\"fault_ticks_to_decel\":" + (r.fault_ticks_to_decel < 0 ? std::string("null") : num(r.fault_ticks_to_decel)) +
                 ",\"fault_ticks_to_rest\":" + (r.fault_ticks_to_rest < 0 ? std::string("null") : num(r.fault_ticks_to_rest)) +
                 ",\"tcp_drift_mm\":" + (ep_run.scenario == 5u ? num(r.drift_p_max * 1e3) : std::string("null")) +
