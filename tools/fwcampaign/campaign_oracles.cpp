@@ -138,6 +138,9 @@ void Oracles::feed(const campaign_tick_t &tk)
     if (tcp_rest_ && !r_.stop_below_sp.empty() && c.exact && c.d < sp(0.0)) {
         r_.stop_below_sp.back() = true;
     }
+    if (tcp_rest_ && metric_tick && c.exact && c.d < p_.r_release) {
+        rest_below_t_ = tk.t; // resume lag: the last metric tick of the rest inside r_release
+    }
     const double v_tcp = truth_->tcp_speed(dt);
     last_c_ = c.d;
     last_vtcp_ = v_tcp;
@@ -288,30 +291,25 @@ double Oracles::clearance_at(double t_capture, uint32_t k_robot)
 void Oracles::resume_lag(double t_motion)
 {
     // Resume lag (thesis §8.2): from the true person's return above r_release to the TCP
-    // leaving rest at t_motion, for a rest that a stop began. The person at time t against the
-    // robot where it rested last (a RESHAPE hold moves the arm a little in the null space); the
-    // crossing found by 10 ms steps back from the end of the rest, then bisection to 0.1 ms. A
-    // rest the person never came within r_release of has no lag; a resume while the person is
-    // inside r_release is O3's to judge.
-    if (stop_times_.empty()) {
+    // leaving rest at t_motion, for a rest that a stop began. The rest's exact clearances on
+    // the metric ticks (every kMetricEvery-th) say whether the person came within r_release and
+    // the last tick it was (rest_below_t_); the crossing lies between that tick and the next
+    // metric tick, found by bisection to 0.1 ms with the person at time t against the robot
+    // where it rested last (a RESHAPE hold moves the arm a little in the null space). A rest the
+    // person never came within r_release of (on the metric ticks) has no lag; a resume while the
+    // person is inside r_release is O3's to judge.
+    if (stop_times_.empty() || rest_below_t_ < 0.0) {
         return;
     }
-    const double t0 = stop_times_.back();
     const double t1 = t_motion - p_.dt;
     auto clear = [&](double t) { return clearance_at(t, k_rest_) >= p_.r_release; };
     if (!clear(t1)) {
         return;
     }
-    double hi = t1, lo = t1 - 0.01;
-    while (lo > t0 && clear(lo)) {
-        hi = lo;
-        lo -= 0.01;
-    }
-    if (lo <= t0) {
-        lo = t0;
-        if (clear(lo)) {
-            return;
-        }
+    double lo = rest_below_t_;
+    double hi = std::min(t1, rest_below_t_ + static_cast<double>(kMetricEvery) * p_.dt);
+    if (!clear(hi)) {
+        hi = t1;
     }
     while (hi - lo > 1e-4) {
         const double mid = 0.5 * (lo + hi);
@@ -377,6 +375,7 @@ void Oracles::o3(const campaign_tick_t &tk, double v_tcp)
     tcp_rest_ = false;
     below_sp_seen_ = false;
     resume_lag(t_rest_ + p_.dt);
+    rest_below_t_ = -1.0;
     const double t_dwell = std::ceil(p_.T_release / p_.dt - 1e-6) * p_.dt;
     const double t_start = t_rest_ - t_dwell + p_.dt;
     const double t_end = t_rest_;

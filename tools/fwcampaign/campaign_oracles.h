@@ -119,6 +119,7 @@ private:
     double o2_v0_ = 0.0, o2_vmax0_ = 0.0, o2_vmin_ = 0.0, o2_t0_ = 0.0;
     double o2_c0_ = 0.0, o2_sp0_ = 0.0;
     bool below_sp_seen_ = false; // below S_p since the last stop (false stops)
+    double rest_below_t_ = -1.0; // [s] last metric tick of this rest inside r_release (-1: none)
     // O3 / O4
     bool tcp_moving_ = false, tcp_rest_ = true;
     double t_rest_ = 0.0; // [s] last tick the TCP rested
