@@ -21,7 +21,6 @@ import numpy as np
 
 def _load(kind):
     from traces import align, bvh, k4abt, kinect2, mapping
-    from traces.trace_io import Trace
 
     def pipeline(path):
         if kind == "bvh":
@@ -34,8 +33,7 @@ def _load(kind):
         else:
             t, cam, valid = k4abt.read(path, mapping.K4ABT_MAP)
             M = align.compose(align.homogeneous(align.rot_z(0.0), np.zeros(3)), "-y")
-        world = align.apply(M, cam)
-        return Trace(t=t, pos=world, valid=valid & np.all(np.isfinite(world), axis=(1, 2)))
+        return align.world_trace(M, t, cam, valid)
 
     return pipeline
 

@@ -132,3 +132,16 @@ def apply(M, points_m):
     """Apply a 4x4 transform to points (..., 3) already scaled to metres; NaN stays NaN."""
     P = np.asarray(points_m, dtype=float)
     return P @ M[:3, :3].T + M[:3, 3]
+
+
+def world_trace(M, t, cam, valid):
+    """The trace of camera-frame joints cam (F, J, 3) [m] under M: a frame is valid when the
+    sensor said so and every world coordinate is finite. Checked (Trace.check): a motion that
+    lands beyond +-50 m or at infinity is the ValueError, for every caller (the importers' CLIs
+    and the fuzz harness; fuzz/regressions/py_k4abt/crash-2a35da1c...)."""
+    from .trace_io import Trace
+
+    world = apply(M, cam)
+    trace = Trace(t=t, pos=world, valid=valid & np.all(np.isfinite(world), axis=(1, 2)))
+    trace.check()
+    return trace

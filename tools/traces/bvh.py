@@ -239,7 +239,11 @@ def to_trace(bvh, table, M, scale):
     world = align.apply(M, mapping.apply(res, src))
     t = np.arange(bvh.motion.shape[0]) * bvh.frame_time
     valid = np.all(np.isfinite(world), axis=(1, 2))
-    return Trace(t=t, pos=world, valid=valid)
+    trace = Trace(t=t, pos=world, valid=valid)
+    # every caller gets a valid trace or the ValueError (a motion that lands beyond +-50 m or at
+    # infinity), not only the CLI through write_trace: fuzz/regressions/py_bvh/crash-074d3d5e...
+    trace.check()
+    return trace
 
 
 def main(argv=None):

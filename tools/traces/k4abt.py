@@ -25,7 +25,7 @@ import numpy as np
 
 from . import align, mapping
 from .progress import Progress, add_common, make_parser, run
-from .trace_io import Trace, write_trace
+from .trace_io import write_trace
 
 TOOL = "traces.k4abt"
 MM = 0.001  # [m/mm]
@@ -121,8 +121,7 @@ def main(argv=None):
     table = mapping.parse_overrides(a.map, mapping.K4ABT_MAP)
     prog = Progress(TOOL, "frames", 0, a.progress_every, a.quiet)
     t, cam, valid = read(a.input, table, a.body_id, a.absolute_time, prog)
-    world = align.apply(M, cam)
-    trace = Trace(t=t, pos=world, valid=valid & np.all(np.isfinite(world), axis=(1, 2)))
+    trace = align.world_trace(M, t, cam, valid)
     write_trace(a.output, trace)
     prog.finish(f"wrote {len(trace)} frames ({int(np.sum(~trace.frame_ok()))} invalid) to {a.output}")
     return 0

@@ -29,7 +29,7 @@ import numpy as np
 
 from . import align, mapping
 from .progress import Progress, add_common, make_parser, run
-from .trace_io import MAX_ABS_COORD, Trace, write_trace
+from .trace_io import MAX_ABS_COORD, write_trace
 
 TOOL = "traces.kinect2"
 STATES = {"0": 0, "1": 1, "2": 2, "nottracked": 0, "inferred": 1, "tracked": 2}
@@ -155,8 +155,7 @@ def main(argv=None):
     table = mapping.parse_overrides(a.map, mapping.KINECT2_MAP)
     prog = Progress(TOOL, "rows", 0, a.progress_every, a.quiet)
     t, cam, valid = read(a.input, table, a.body, a.reject_inferred, a.absolute_time, prog)
-    world = align.apply(M, cam)
-    trace = Trace(t=t, pos=world, valid=valid & np.all(np.isfinite(world), axis=(1, 2)))
+    trace = align.world_trace(M, t, cam, valid)
     write_trace(a.output, trace)
     prog.finish(f"wrote {len(trace)} frames ({int(np.sum(~trace.frame_ok()))} invalid) to {a.output}")
     return 0
