@@ -162,8 +162,6 @@ static void dist_unknown(safety_dist_out_t *d)
     d->pairs = 0u;
 }
 
-/* The global separation below which some human volume is inside its own caution radius
- * (SSM CONTINUOUS, safety_in_t.r_caution_vol): max_v (r_v - (d_v - d_min)), >= 0. */
 /* 1 at d >= SAFETY_CONTACT_FADE, smoothstep(d / SAFETY_CONTACT_FADE) below, 0 at d <= 0 and
  * for a non-finite d (every comparison with NaN is false). */
 static fw_real contact_fade(fw_real d)
@@ -179,6 +177,8 @@ static fw_real contact_fade(fw_real d)
     return f;
 }
 
+/* The global separation below which some human volume is inside its own caution radius
+ * (SSM CONTINUOUS, safety_in_t.r_caution_vol): max_v (r_v - (d_v - d_min)), >= 0. */
 static fw_real caution_radius(const safety_in_t *in, const safety_dist_out_t *d)
 {
     fw_real r = FW_R(0.0);
